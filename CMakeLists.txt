@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.18...3.31)
+project(riada LANGUAGES CXX VERSION 0.1.0)
+
+option(RIADA_DOUBLE "Build the engine in double precision (Real = double)" OFF)
+option(RIADA_NATIVE "Tune for this machine's CPU (-march=native)" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+find_package(OpenMP COMPONENTS CXX)
+
+# Header-only physics + the backend-agnostic solver
+add_library(riada_engine STATIC cpp/src/solver.cpp)
+target_include_directories(riada_engine PUBLIC cpp/include)
+set_target_properties(riada_engine PROPERTIES POSITION_INDEPENDENT_CODE ON)
+if(RIADA_DOUBLE)
+  target_compile_definitions(riada_engine PUBLIC RIADA_DOUBLE)
+endif()
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(riada_engine PUBLIC OpenMP::OpenMP_CXX)
+endif()
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(riada_engine PRIVATE -Wall -Wextra)
+  if(RIADA_NATIVE)
+    target_compile_options(riada_engine PUBLIC -march=native)
+  endif()
+endif()
+
+# Python extension riada._core (only when built for Python, e.g. by pip)
+if(SKBUILD OR RIADA_PYTHON)
+  find_package(Python 3.11 COMPONENTS Interpreter Development.Module REQUIRED)
+  execute_process(
+    COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
+    OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE nanobind_ROOT)
+  find_package(nanobind CONFIG REQUIRED)
+  nanobind_add_module(_core NB_STATIC bindings/module.cpp)
+  target_link_libraries(_core PRIVATE riada_engine)
+  target_compile_definitions(_core PRIVATE RIADA_VERSION="${PROJECT_VERSION}")
+  install(TARGETS _core LIBRARY DESTINATION riada)
+endif()

@@ -1,0 +1,288 @@
+// nanobind module riada._core: the Solver variants, their parameters, zero-copy
+// views of the particle fields, and a small `testing` submodule that exposes the
+// pure formulas and the neighbour search to the Python test suite.
+#include <nanobind/nanobind.h>
+#include <nanobind/ndarray.h>
+#include <nanobind/stl/string.h>
+#include <nanobind/stl/vector.h>
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "riada/backend/openmp.hpp"
+#include "riada/integrators/time_step.hpp"
+#include "riada/neighbors/cell_grid.hpp"
+#include "riada/particles/fields.hpp"
+#include "riada/physics/density.hpp"
+#include "riada/physics/eos.hpp"
+#include "riada/physics/kernels.hpp"
+#include "riada/physics/viscosity.hpp"
+#include "riada/physics/walls.hpp"
+#include "riada/solver.hpp"
+#include "riada/variants.hpp"
+
+namespace nb = nanobind;
+using namespace nb::literals;
+using riada::Index;
+using riada::Real;
+
+namespace {
+
+template <class T>
+using Array1 = nb::ndarray<nb::numpy, T, nb::ndim<1>>;
+template <class T>
+using Array2 = nb::ndarray<nb::numpy, T, nb::ndim<2>>;
+using InReal2 = nb::ndarray<const Real, nb::ndim<2>, nb::c_contig, nb::device::cpu>;
+using InReal1 = nb::ndarray<const Real, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
+using InD1 = nb::ndarray<const double, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
+
+// Hand a vector to NumPy without copying; the capsule frees it.
+template <class T>
+nb::ndarray<nb::numpy, T> to_numpy(std::vector<T>&& v, std::initializer_list<size_t> shape) {
+  auto* heap = new std::vector<T>(std::move(v));
+  nb::capsule owner(heap, [](void* p) noexcept { delete static_cast<std::vector<T>*>(p); });
+  return nb::ndarray<nb::numpy, T>(heap->data(), shape, owner);
+}
+
+std::vector<Real> soa(const InReal2& a, int dim, const char* what) {
+  if (a.shape(0) != static_cast<size_t>(dim))
+    throw std::invalid_argument(std::string(what) + ": expected shape (dim, n) with dim = " + std::to_string(dim));
+  return std::vector<Real>(a.data(), a.data() + a.size());
+}
+
+nb::dict diagnostics_dict(const riada::Diagnostics& d) {
+  nb::dict r;
+  r["t"] = d.t;
+  r["dt"] = d.dt;
+  r["cs"] = d.cs;
+  r["steps"] = d.steps;
+  r["e_kin"] = d.e_kin;
+  r["e_pot"] = d.e_pot;
+  r["max_v"] = d.max_v;
+  r["rho_mean"] = d.rho_mean;
+  r["rho_std"] = d.rho_std;
+  r["n_fluid"] = d.n_fluid;
+  r["n_boundary"] = d.n_boundary;
+  r["n_out"] = d.n_out;
+  r["n_behind_wall"] = d.n_behind_wall;
+  r["n_crossed_ever"] = d.n_crossed_ever;
+  r["status"] = static_cast<int>(d.status);
+  r["message"] = d.message;
+  return r;
+}
+
+template <int Dim, class Kernel>
+void bind_solver(nb::module_& m, const char* name) {
+  using S = riada::Solver<Dim, Kernel>;
+  auto view2 = [](S& s, Real* p) {
+    return Array2<Real>(p, {static_cast<size_t>(Dim), static_cast<size_t>(s.n_fluid())}, nb::find(&s));
+  };
+  auto view1 = [](S& s, Real* p) { return Array1<Real>(p, {static_cast<size_t>(s.n_fluid())}, nb::find(&s)); };
+  nb::class_<S>(m, name)
+      .def(
+          "__init__",
+          [](S* self, const riada::SolverParams& p, InReal2 pos, InReal2 vel, InReal1 rho, InReal2 wpos,
+             InReal2 wnrm) {
+            new (self) S(p, soa(pos, Dim, "fluid positions"), soa(vel, Dim, "fluid velocities"),
+                         std::vector<Real>(rho.data(), rho.data() + rho.size()), soa(wpos, Dim, "wall positions"),
+                         soa(wnrm, Dim, "wall normals"));
+          },
+          "params"_a, "pos"_a, "vel"_a, "rho"_a, "wall_pos"_a, "wall_normal"_a)
+      .def_prop_ro_static("dim", [](nb::handle) { return Dim; })
+      .def_prop_ro_static("kernel", [](nb::handle) { return std::string(Kernel::name); })
+      .def("step", &S::step, "n"_a, nb::call_guard<nb::gil_scoped_release>())
+      .def("advance", &S::advance, "t_end"_a, "max_steps"_a, nb::call_guard<nb::gil_scoped_release>())
+      .def("evaluate_rates", &S::evaluate_rates, nb::call_guard<nb::gil_scoped_release>())
+      .def("count_pairs", &S::count_pairs, nb::call_guard<nb::gil_scoped_release>())
+      .def("diagnostics", [](S& s) { return diagnostics_dict(s.diagnostics()); })
+      .def_prop_ro("params", &S::params)
+      .def("set_params", &S::set_params, "params"_a)
+      .def("sync", &S::sync)
+      .def_prop_ro("n_fluid", &S::n_fluid)
+      .def_prop_ro("n_boundary", &S::n_boundary)
+      .def_prop_ro("n_active", &S::n_active)
+      .def_prop_ro("time", &S::time)
+      .def("set_time", &S::set_time, "t"_a)
+      .def_prop_ro("bytes_allocated", &S::bytes_allocated)
+      .def_prop_ro("grid_shape", [](S& s) {
+        std::vector<int> v(s.grid().n, s.grid().n + Dim);
+        return v;
+      })
+      .def("pos", [view2](S& s) { return view2(s, s.pos()); })
+      .def("vel", [view2](S& s) { return view2(s, s.vel()); })
+      .def("rho", [view1](S& s) { return view1(s, s.rho()); })
+      .def("drdt", [view2](S& s) { return view2(s, s.drdt()); })
+      .def("dvdt", [view2](S& s) { return view2(s, s.dvdt()); })
+      .def("drho", [view1](S& s) { return view1(s, s.drho()); })
+      .def("dudt", [view1](S& s) -> nb::object {
+        if (!s.dudt()) return nb::none();
+        return nb::cast(view1(s, s.dudt()));
+      })
+      .def("id", [](S& s) { return Array1<Index>(s.id(), {static_cast<size_t>(s.n_fluid())}, nb::find(&s)); })
+      .def("wall_pos", [](S& s) {
+        return Array2<const Real>(s.wall_pos(), {static_cast<size_t>(Dim), static_cast<size_t>(s.n_boundary())},
+                                  nb::find(&s));
+      })
+      .def("wall_normal", [](S& s) {
+        return Array2<const Real>(s.wall_normal(),
+                                  {static_cast<size_t>(Dim), static_cast<size_t>(s.n_boundary())}, nb::find(&s));
+      })
+      .def("pressure", [](S& s) {
+        auto p = s.pressure();
+        const size_t n = p.size();
+        return to_numpy(std::move(p), {n});
+      });
+}
+
+// ---- testing helpers: the real formulas, vectorised over numpy arrays ----
+template <class K>
+nb::ndarray<nb::numpy, double> kernel_eval(InD1 r, double h, bool grad) {
+  const K k = K::make(static_cast<Real>(h));
+  std::vector<double> out(r.size());
+  for (size_t i = 0; i < r.size(); ++i) {
+    const Real ri = static_cast<Real>(r.data()[i]);
+    out[i] = grad ? k.f(ri) : k.w(ri);
+  }
+  const size_t n = out.size();
+  return to_numpy(std::move(out), {n});
+}
+
+nb::ndarray<nb::numpy, double> kernel_dispatch(const std::string& kind, int dim, InD1 r, double h, bool grad) {
+  using namespace riada::physics;
+  if (kind == "wendland_c2" && dim == 2) return kernel_eval<WendlandC2<2>>(r, h, grad);
+  if (kind == "wendland_c2" && dim == 3) return kernel_eval<WendlandC2<3>>(r, h, grad);
+  if (kind == "cubic_spline" && dim == 2) return kernel_eval<CubicSpline<2>>(r, h, grad);
+  if (kind == "cubic_spline" && dim == 3) return kernel_eval<CubicSpline<3>>(r, h, grad);
+  throw std::invalid_argument("unknown kernel '" + kind + "' or dim " + std::to_string(dim));
+}
+
+// All pairs (i < j, original indices) closer than `radius`, found through the
+// engine's own cell grid, counting sort and neighbour-run walk.
+template <int Dim>
+nb::ndarray<nb::numpy, Index> neighbor_pairs(InReal2 pos_in, std::vector<double> lo, std::vector<double> hi,
+                                              double cell, double radius) {
+  namespace nbr = riada::neighbors;
+  const Index n = static_cast<Index>(pos_in.shape(1));
+  const nbr::CellGrid<Dim> g = nbr::CellGrid<Dim>::make(lo.data(), hi.data(), cell);
+  std::vector<Index> key(n), perm(n), slot(n), id(n), start(static_cast<size_t>(g.ncells) + 2);
+  for (Index i = 0; i < n; ++i) {
+    id[i] = i;
+    key[i] = g.key(riada::particles::load<Dim>(pos_in.data(), n, i));
+  }
+  riada::backend::counting_sort(key.data(), n, g.ncells + 1, start.data(), perm.data(), slot.data(), id.data());
+  std::vector<Real> pos(static_cast<size_t>(n) * Dim);
+  for (int d = 0; d < Dim; ++d)
+    for (Index i = 0; i < n; ++i) pos[d * n + i] = pos_in.data()[d * n + perm[i]];
+  const Real r2max = static_cast<Real>(radius * radius);
+  std::vector<Index> out;
+  for (Index a = 0; a < start[g.ncells]; ++a) {
+    const auto ra = riada::particles::load<Dim>(pos.data(), n, a);
+    int c[Dim];
+    g.coords(ra, c);
+    nbr::for_each_neighbor_run(g, start.data(), c, [&](Index b0, Index b1) {
+      for (Index b = b0; b < b1; ++b) {
+        if (perm[a] >= perm[b]) continue;
+        if (riada::norm2(ra - riada::particles::load<Dim>(pos.data(), n, b)) < r2max) {
+          out.push_back(perm[a]);
+          out.push_back(perm[b]);
+        }
+      }
+    });
+  }
+  const size_t m = out.size() / 2;
+  return to_numpy(std::move(out), {m, 2});
+}
+
+}  // namespace
+
+NB_MODULE(_core, m) {
+  m.doc() = "riada C++ core: WCSPH engine (OpenMP backend)";
+  m.attr("real_dtype") = sizeof(Real) == 4 ? "float32" : "float64";
+#if defined(_OPENMP)
+  m.attr("openmp") = true;
+#else
+  m.attr("openmp") = false;
+#endif
+  m.def("max_threads", &riada::backend::max_threads);
+  m.def("set_threads", &riada::backend::set_threads, "n"_a);
+
+  nb::enum_<riada::DensityFilter>(m, "DensityFilter")
+      .value("none", riada::DensityFilter::none)
+      .value("sigma_clip", riada::DensityFilter::sigma_clip)
+      .value("delta_sph_molteni2009", riada::DensityFilter::delta_sph_molteni2009);
+  nb::enum_<riada::Status>(m, "Status")
+      .value("ok", riada::Status::ok)
+      .value("non_finite", riada::Status::non_finite)
+      .value("dt_collapse", riada::Status::dt_collapse);
+
+  using P = riada::SolverParams;
+  nb::class_<P>(m, "SolverParams")
+      .def(nb::init<>())
+      .def_rw("dp", &P::dp)
+      .def_rw("h", &P::h)
+      .def_rw("rho0", &P::rho0)
+      .def_rw("gamma", &P::gamma)
+      .def_rw("cs_min", &P::cs_min)
+      .def_rw("cs_factor", &P::cs_factor)
+      .def_rw("alpha", &P::alpha)
+      .def_rw("beta", &P::beta)
+      .def_rw("eta2_factor", &P::eta2_factor)
+      .def_rw("xsph_eps", &P::xsph_eps)
+      .def_rw("lj_D", &P::lj_D)
+      .def_rw("lj_r0", &P::lj_r0)
+      .def_rw("lj_p1", &P::lj_p1)
+      .def_rw("lj_p2", &P::lj_p2)
+      .def_rw("density_filter", &P::density_filter)
+      .def_rw("sigma_k", &P::sigma_k)
+      .def_rw("delta", &P::delta)
+      .def_rw("C_cv", &P::C_cv)
+      .def_rw("C_f", &P::C_f)
+      .def_rw("dt_min", &P::dt_min)
+      .def_rw("cell_factor", &P::cell_factor)
+      .def_rw("compute_dudt", &P::compute_dudt)
+      .def_prop_rw(
+          "gravity", [](P& p) { return std::vector<double>(p.gravity, p.gravity + 3); },
+          [](P& p, std::vector<double> v) {
+            if (v.size() != 3) throw std::invalid_argument("gravity needs 3 components");
+            for (int i = 0; i < 3; ++i) p.gravity[i] = v[i];
+          })
+      .def_prop_rw(
+          "domain_lo", [](P& p) { return std::vector<double>(p.domain_lo, p.domain_lo + 3); },
+          [](P& p, std::vector<double> v) {
+            if (v.size() != 3) throw std::invalid_argument("domain_lo needs 3 components");
+            for (int i = 0; i < 3; ++i) p.domain_lo[i] = v[i];
+          })
+      .def_prop_rw(
+          "domain_hi", [](P& p) { return std::vector<double>(p.domain_hi, p.domain_hi + 3); },
+          [](P& p, std::vector<double> v) {
+            if (v.size() != 3) throw std::invalid_argument("domain_hi needs 3 components");
+            for (int i = 0; i < 3; ++i) p.domain_hi[i] = v[i];
+          });
+
+#define RIADA_BIND(DIM, KERNEL, NAME) bind_solver<DIM, KERNEL>(m, "Solver" #NAME);
+  RIADA_FOR_EACH_VARIANT(RIADA_BIND)
+
+  nb::module_ t = m.def_submodule("testing", "the engine's formulas exposed for the test suite");
+  t.def("kernel_w", [](const std::string& k, int dim, InD1 r, double h) { return kernel_dispatch(k, dim, r, h, false); },
+        "kind"_a, "dim"_a, "r"_a, "h"_a);
+  t.def("kernel_f", [](const std::string& k, int dim, InD1 r, double h) { return kernel_dispatch(k, dim, r, h, true); },
+        "kind"_a, "dim"_a, "r"_a, "h"_a);
+  t.def("tait_pressure", [](double rho, double rho0, double cs, double gamma) {
+    return double(riada::physics::TaitEOS::make(Real(rho0), Real(cs), Real(gamma)).pressure(Real(rho)));
+  });
+  t.def("tait_density", [](double p, double rho0, double cs, double gamma) {
+    return double(riada::physics::TaitEOS::make(Real(rho0), Real(cs), Real(gamma)).density(Real(p)));
+  });
+  t.def("lj_factor", [](double r, double D, double r0, int p1, int p2) {
+    return double(riada::physics::LennardJones::make(Real(D), Real(r0), p1, p2).factor(Real(r * r)));
+  });
+  t.def("monaghan_pi", [](double vr, double r2, double h, double alpha, double beta, double cbar, double rhobar) {
+    return double(riada::physics::Monaghan1994::make(Real(h), Real(beta), Real(0.01)).pi_ab(Real(vr), Real(r2), Real(alpha),
+                                                                                    Real(cbar), Real(rhobar)));
+  });
+  t.def("time_step", &riada::integrators::time_step, "h"_a, "cs"_a, "alpha_max"_a, "max_acc"_a, "C_cv"_a, "C_f"_a);
+  t.def("neighbor_pairs_2d", &neighbor_pairs<2>, "pos"_a, "lo"_a, "hi"_a, "cell"_a, "radius"_a);
+  t.def("neighbor_pairs_3d", &neighbor_pairs<3>, "pos"_a, "lo"_a, "hi"_a, "cell"_a, "radius"_a);
+}

@@ -1,0 +1,29 @@
+// Sound speed and variable time step (paper eqs. 7-9, SPEC §1):
+//   cs    = max(cs_factor * max_a |v_a|, cs_min)          (cs_factor = 10)
+//   dt_cv = h / (cs + 0.6 alpha_max cs)
+//   dt_f  = min_a sqrt(h / |dv_a/dt|)
+//   dt    = min(C_cv dt_cv, C_f dt_f)
+#pragma once
+
+#include "riada/config.hpp"
+
+namespace riada::integrators {
+
+RIADA_HD double sound_speed(double max_v, double cs_factor, double cs_min) {
+  const double c = cs_factor * max_v;
+  return c > cs_min ? c : cs_min;
+}
+
+RIADA_HD double dt_cv(double h, double cs, double alpha_max) { return h / (cs + 0.6 * alpha_max * cs); }
+
+RIADA_HD double dt_f(double h, double max_acc) {
+  return max_acc > 0.0 ? sqrt(h / max_acc) : 1.0e30;  // no force: no force limit
+}
+
+RIADA_HD double time_step(double h, double cs, double alpha_max, double max_acc, double C_cv, double C_f) {
+  const double a = C_cv * dt_cv(h, cs, alpha_max);
+  const double b = C_f * dt_f(h, max_acc);
+  return a < b ? a : b;
+}
+
+}  // namespace riada::integrators

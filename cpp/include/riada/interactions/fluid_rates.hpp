@@ -1,0 +1,99 @@
+// One gather pass per RK stage: for a fluid particle a, sum over its neighbours
+// everything the stage needs (SPEC §1):
+//   drho_a/dt = sum_b m v_ab . grad_a W_ab  [+ delta-SPH diffusion]
+//   dv_a/dt   = - sum_b m (P_a + P_b + Pi_ab) grad_a W_ab + g + sum_walls f_LJ
+//   dr_a/dt   = v_a + eps sum_b (m / rhobar_ab) v_ba W_ab                (XSPH)
+//   du_a/dt   = P_a sum_b m v_ab . grad_a W_ab                           (eq. 17 hook)
+// with P = p / rho^2. Writes only particle a (house rule 2).
+#pragma once
+
+#include "riada/config.hpp"
+#include "riada/neighbors/cell_grid.hpp"
+#include "riada/particles/fields.hpp"
+#include "riada/physics/density.hpp"
+#include "riada/physics/viscosity.hpp"
+#include "riada/physics/walls.hpp"
+#include "riada/physics/xsph.hpp"
+
+namespace riada::interactions {
+
+template <int Dim, class Kernel>
+struct FluidRates {
+  Kernel kernel;
+  physics::Monaghan1994 visc;
+  physics::XSPH xsph;
+  physics::DeltaSPHMolteni2009 delta;  // used when use_delta
+  physics::LennardJones lj;
+  neighbors::CellGrid<Dim> grid;
+  const Index* cell_start;   // fluid cells
+  const Index* bcell_start;  // boundary cells (same grid)
+  particles::FluidView<Dim> fluid;
+  particles::BoundaryView<Dim> wall;
+  particles::RatesView<Dim> out;
+  Vec<Dim> gravity;
+  Real mass, cs, alpha;
+  bool use_delta;
+  // Wall-crossing check (optional): behind[a] = 1 when the nearest wall particle's
+  // normal says a is on the solid side.
+  std::uint8_t* behind;
+
+  RIADA_HD void operator()(Index a) const {
+    const Vec<Dim> ra = fluid.r(a);
+    const Vec<Dim> va = fluid.v(a);
+    const Real rho_a = fluid.rho[a];
+    const Real P_a = fluid.prho2[a];
+    const Real alpha_a = fluid.alpha ? fluid.alpha[a] : alpha;
+    const Real supp2 = kernel.support() * kernel.support();
+
+    int c[Dim];
+    grid.coords(ra, c);
+
+    Real cont = Real(0), diff = Real(0);
+    Vec<Dim> acc = Vec<Dim>::zero();
+    Vec<Dim> xs = Vec<Dim>::zero();
+
+    neighbors::for_each_neighbor_run(grid, cell_start, c, [&](Index b0, Index b1) {
+      for (Index b = b0; b < b1; ++b) {
+        if (b == a) continue;
+        const Vec<Dim> rab = ra - fluid.r(b);
+        const Real r2 = norm2(rab);
+        if (r2 >= supp2) continue;
+        const Real r = sqrt(r2);
+        const Real F = kernel.f(r);  // grad_a W_ab = F r_ab
+        const Vec<Dim> vab = va - fluid.v(b);
+        const Real vr = dot(vab, rab);
+        const Real rho_b = fluid.rho[b];
+        cont += mass * F * vr;
+        if (use_delta) diff += delta.term(rho_a, rho_b, r2 * F, r2, mass / rho_b);
+        const Real rhobar = Real(0.5) * (rho_a + rho_b);
+        const Real alpha_ab = fluid.alpha ? Real(0.5) * (alpha_a + fluid.alpha[b]) : alpha;
+        const Real pi = visc.pi_ab(vr, r2, alpha_ab, cs, rhobar);
+        acc -= rab * (mass * (P_a + fluid.prho2[b] + pi) * F);
+        xs -= vab * xsph.weight(mass, rhobar, kernel.w(r));  // v_ba = -v_ab
+      }
+    });
+
+    Real best = supp2;
+    Index nearest = wall.n;
+    neighbors::for_each_neighbor_run(grid, bcell_start, c, [&](Index b0, Index b1) {
+      for (Index b = b0; b < b1; ++b) {
+        const Vec<Dim> rab = ra - wall.r(b);
+        const Real r2 = norm2(rab);
+        acc += rab * lj.factor(r2);
+        if (r2 < best) {
+          best = r2;
+          nearest = b;
+        }
+      }
+    });
+    if (behind) behind[a] = (nearest < wall.n && dot(ra - wall.r(nearest), wall.nrm(nearest)) < Real(0)) ? 1 : 0;
+
+    acc += gravity;
+    particles::store<Dim>(out.dvdt, out.n, a, acc);
+    particles::store<Dim>(out.drdt, out.n, a, va + xs);
+    out.drho[a] = cont + diff;
+    if (out.dudt) out.dudt[a] = P_a * cont;
+  }
+};
+
+}  // namespace riada::interactions

@@ -1,0 +1,27 @@
+// Tait equation of state (paper eq. 5, SPEC §1):
+//   p = rho0 cs^2 / gamma * ((rho/rho0)^gamma - 1)
+// cs is the engine's global, per-step sound speed (SPEC eqs. 7-9).
+#pragma once
+
+#include "riada/config.hpp"
+
+namespace riada::physics {
+
+struct TaitEOS {
+  Real rho0, gamma, B;  // B = rho0 cs^2 / gamma
+
+  RIADA_HD static TaitEOS make(Real rho0, Real cs, Real gamma) {
+    return TaitEOS{rho0, gamma, rho0 * cs * cs / gamma};
+  }
+  RIADA_HD Real pressure(Real rho) const {
+    const Real x = rho / rho0;
+    if (gamma == Real(7)) {  // the usual case: avoid pow() in the hot loop
+      const Real x2 = x * x;
+      return B * (x2 * x2 * x2 * x - Real(1));
+    }
+    return B * (pow(x, gamma) - Real(1));
+  }
+  RIADA_HD Real density(Real p) const { return rho0 * pow(p / B + Real(1), Real(1) / gamma); }
+};
+
+}  // namespace riada::physics

@@ -1,0 +1,32 @@
+// Lennard-Jones wall repulsion from boundary particles (paper eq. 6, SPEC §1):
+//   f_a = D ((r0/r)^p1 - (r0/r)^p2) r_ab / r^2   for r < r0, else 0  (per unit mass)
+// Paper values D = 5 m^2/s^2, p1 = 4, p2 = 2, r0 = dp - 0.1 mm.
+#pragma once
+
+#include "riada/config.hpp"
+
+namespace riada::physics {
+
+RIADA_HD Real ipow(Real x, int n) {
+  Real r = Real(1);
+  for (int i = 0; i < n; ++i) r *= x;
+  return r;
+}
+
+struct LennardJones {
+  Real D, r0, r02;
+  int p1, p2;
+
+  RIADA_HD static LennardJones make(Real D, Real r0, int p1, int p2) {
+    return LennardJones{D, r0, r0 * r0, p1, p2};
+  }
+  // The factor s with f_a = s * r_ab; zero outside r0 (and at r = 0, which no sane
+  // geometry reaches).
+  RIADA_HD Real factor(Real r2) const {
+    if (r2 >= r02 || r2 <= Real(0)) return Real(0);
+    const Real q = r0 / sqrt(r2);
+    return D * (ipow(q, p1) - ipow(q, p2)) / r2;
+  }
+};
+
+}  // namespace riada::physics

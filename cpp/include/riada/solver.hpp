@@ -1,0 +1,132 @@
+// Solver: owns the particle buffers and sequences one time step (SPEC §1):
+// sort by cell -> P = p/rho^2 -> gather pass -> RK3 stage update, three times;
+// then the density filter, U_corr hook, diagnostics. Backend-agnostic sequencing;
+// no file I/O, no case parsing (DESIGN.md seams).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "riada/config.hpp"
+#include "riada/neighbors/cell_grid.hpp"
+
+namespace riada {
+
+enum class DensityFilter : int { none = 0, sigma_clip = 1, delta_sph_molteni2009 = 2 };
+
+// Everything the engine needs, in SI units. The Python layer fills every field.
+struct SolverParams {
+  double dp = 0.02;
+  double h = 0.026;            // smoothing length (k_h * dp)
+  double rho0 = 1000.0;
+  double gamma = 7.0;
+  double cs_min = 10.0;        // lower bound of the sound speed (m/s)
+  double cs_factor = 10.0;     // cs = max(cs_factor * max|v|, cs_min)
+  double alpha = 0.01;         // Monaghan alpha
+  double beta = 0.0;
+  double eta2_factor = 0.01;   // eta^2 = eta2_factor h^2
+  double xsph_eps = 0.5;
+  double gravity[3] = {0.0, 0.0, -9.81};
+  double lj_D = 5.0;
+  double lj_r0 = 0.0199;
+  int lj_p1 = 4;
+  int lj_p2 = 2;
+  DensityFilter density_filter = DensityFilter::sigma_clip;
+  double sigma_k = 2.0;        // clip to mean +- sigma_k * std
+  double delta = 0.1;          // delta-SPH coefficient
+  double C_cv = 1.5;
+  double C_f = 0.3;
+  double dt_min = 1.0e-7;      // a step below this is a collapse: stop
+  double domain_lo[3] = {0.0, 0.0, 0.0};
+  double domain_hi[3] = {1.0, 1.0, 1.0};
+  double cell_factor = 1.0;    // cell size = cell_factor * 2h (>= 1)
+  bool compute_dudt = false;   // U_corr hook (SPEC §3)
+};
+
+enum class Status : int { ok = 0, non_finite = 1, dt_collapse = 2 };
+
+struct Diagnostics {
+  double t = 0.0, dt = 0.0, cs = 0.0;
+  std::int64_t steps = 0;
+  double e_kin = 0.0, e_pot = 0.0;
+  double max_v = 0.0;
+  double rho_mean = 0.0, rho_std = 0.0;
+  Index n_fluid = 0, n_boundary = 0;
+  Index n_out = 0;            // fluid particles outside the domain box (frozen)
+  Index n_behind_wall = 0;    // fluid particles on the solid side of a wall now
+  Index n_crossed_ever = 0;   // distinct fluid particles ever found behind a wall
+  Status status = Status::ok;
+  std::string message;        // what went wrong, when status != ok
+};
+
+template <int Dim, class Kernel>
+class Solver {
+ public:
+  // Arrays are SoA blocks (component d of particle i at d*n + i); rho may be empty
+  // (rho0 everywhere). Throws std::invalid_argument on bad input.
+  Solver(const SolverParams& p, std::vector<Real> fluid_pos, std::vector<Real> fluid_vel,
+         std::vector<Real> fluid_rho, std::vector<Real> wall_pos, std::vector<Real> wall_normal);
+
+  Status step(std::int64_t n);                       // n full time steps
+  Status advance(double t_end, std::int64_t max_steps);  // up to t_end (lands on it)
+  void evaluate_rates();                             // L(u) at the current state (testing)
+  std::int64_t count_pairs();                        // fluid-fluid pairs within 2h + wall pairs within r0
+  const Diagnostics& diagnostics() { refresh_diagnostics(); return diag_; }
+
+  const SolverParams& params() const { return p_; }
+  // Change the runtime physics (viscosity, walls, filters, time-step coefficients,
+  // gravity). dp, h, rho0, gamma, the domain and the cells are fixed at construction.
+  void set_params(const SolverParams& p);
+  // Call after writing fields through the views: re-derives max|v|, cs, diagnostics.
+  void sync() { sort_fluid(); scan_state(); refresh_diagnostics(); }
+  Index n_fluid() const { return n_; }
+  Index n_boundary() const { return nb_; }
+  Index n_active() const { return n_active_; }
+  Real* pos() { return pos_.data(); }
+  Real* vel() { return vel_.data(); }
+  Real* rho() { return rho_.data(); }
+  Index* id() { return id_.data(); }
+  Real* drdt() { return drdt_.data(); }
+  Real* dvdt() { return dvdt_.data(); }
+  Real* drho() { return drho_.data(); }
+  Real* dudt() { return dudt_.empty() ? nullptr : dudt_.data(); }
+  const Real* wall_pos() const { return wpos_.data(); }
+  const Real* wall_normal() const { return wnrm_.data(); }
+  std::vector<Real> pressure() const;                 // Tait EOS at the current cs
+  std::size_t bytes_allocated() const;
+  const neighbors::CellGrid<Dim>& grid() const { return grid_; }
+  double time() const { return t_; }
+  void set_time(double t) { t_ = t; }
+
+ private:
+  void sort_fluid();
+  void compute_prho2();
+  void gather_rates(bool wall_check);
+  void update_stage(int stage, double dt);
+  void density_filter();
+  void scan_state();           // max |v|, non-finite count, cs for the next step
+  void refresh_diagnostics();
+  Status step_once(double dt_cap);
+
+  SolverParams p_;
+  neighbors::CellGrid<Dim> grid_;
+  Index n_ = 0, nb_ = 0, n_active_ = 0;
+  double t_ = 0.0, dt_ = 0.0, cs_ = 0.0, max_v_ = 0.0, mass_ = 0.0;
+  std::int64_t steps_ = 0, nonfinite_ = 0;
+  Diagnostics diag_;
+
+  // fluid, sorted by cell: current stage u, base u^n, rates L(u)
+  std::vector<Real> pos_, vel_, rho_, pos0_, vel0_, rho0_;
+  std::vector<Real> drdt_, dvdt_, drho_, dudt_, prho2_;
+  std::vector<Index> id_, key_, perm_, slot_, cell_start_;
+  std::vector<Real> scratch_;
+  std::vector<Index> iscratch_;
+  std::vector<std::uint8_t> behind_;        // by sorted index, set at stage 0
+  std::vector<std::uint8_t> crossed_ever_;  // by particle id
+  // walls, sorted by cell once
+  std::vector<Real> wpos_, wnrm_;
+  std::vector<Index> bcell_start_;
+};
+
+}  // namespace riada

@@ -1,0 +1,446 @@
+// Stage sequencing of the WCSPH step (SPEC §1). Backend calls only; the formulas
+// live in physics/, the pair sums in interactions/.
+#include "riada/solver.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+#include "riada/backend/openmp.hpp"
+#include "riada/integrators/time_step.hpp"
+#include "riada/integrators/tvd_rk3_shu_osher1988.hpp"
+#include "riada/interactions/fluid_rates.hpp"
+#include "riada/physics/eos.hpp"
+#include "riada/variants.hpp"
+
+namespace riada {
+
+namespace be = riada::backend;
+
+namespace {
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument(what);
+}
+
+// Reorder Dim blocks of n values by perm, through one scratch buffer.
+template <class T>
+void permute(std::vector<T>& field, const std::vector<Index>& perm, Index n, std::vector<T>& scratch) {
+  if (field.empty()) return;
+  const std::size_t blocks = field.size() / n;
+  scratch.resize(field.size());
+  for (std::size_t d = 0; d < blocks; ++d) be::gather(field.data() + d * n, perm.data(), n, scratch.data() + d * n);
+  std::swap(field, scratch);
+}
+
+struct Sums {
+  double a = 0.0, b = 0.0;
+};
+
+}  // namespace
+
+template <int Dim, class Kernel>
+Solver<Dim, Kernel>::Solver(const SolverParams& p, std::vector<Real> fluid_pos, std::vector<Real> fluid_vel,
+                            std::vector<Real> fluid_rho, std::vector<Real> wall_pos,
+                            std::vector<Real> wall_normal)
+    : p_(p) {
+  require(p.dp > 0 && p.h > 0, "dp and h must be positive");
+  require(p.rho0 > 0 && p.gamma >= 1, "rho0 must be positive and gamma >= 1");
+  require(p.cs_min > 0, "cs_min must be positive");
+  require(p.C_cv > 0 && p.C_f > 0, "C_cv and C_f must be positive");
+  require(p.lj_r0 > 0 && p.lj_r0 <= 2 * p.h, "lj_r0 must lie in (0, 2h]");
+  require(p.cell_factor >= 1.0, "cell_factor must be >= 1 (cells no smaller than 2h)");
+  for (int d = 0; d < Dim; ++d)
+    require(p.domain_hi[d] > p.domain_lo[d], "domain_hi must exceed domain_lo on every axis");
+  require(fluid_pos.size() % Dim == 0, "fluid positions: size is not a multiple of dim");
+  n_ = static_cast<Index>(fluid_pos.size() / Dim);
+  require(n_ > 0, "no fluid particles");
+  require(fluid_vel.size() == fluid_pos.size(), "fluid velocities: size differs from positions");
+  require(fluid_rho.empty() || fluid_rho.size() == n_, "fluid densities: one per particle");
+  require(wall_pos.size() % Dim == 0, "wall positions: size is not a multiple of dim");
+  nb_ = static_cast<Index>(wall_pos.size() / Dim);
+  require(wall_normal.size() == wall_pos.size(), "wall normals: one per wall particle");
+
+  grid_ = neighbors::CellGrid<Dim>::make(p.domain_lo, p.domain_hi, 2.0 * p.h * p.cell_factor);
+  mass_ = p.rho0 * std::pow(p.dp, Dim);
+
+  pos_ = std::move(fluid_pos);
+  vel_ = std::move(fluid_vel);
+  rho_ = fluid_rho.empty() ? std::vector<Real>(n_, static_cast<Real>(p.rho0)) : std::move(fluid_rho);
+  id_.resize(n_);
+  for (Index i = 0; i < n_; ++i) id_[i] = i;
+  pos0_.resize(pos_.size());
+  vel0_.resize(vel_.size());
+  rho0_.resize(n_);
+  drdt_.resize(pos_.size());
+  dvdt_.resize(vel_.size());
+  drho_.resize(n_);
+  prho2_.resize(n_);
+  if (p.compute_dudt) dudt_.resize(n_);
+  key_.resize(n_);
+  perm_.resize(n_);
+  slot_.resize(n_);
+  cell_start_.resize(static_cast<std::size_t>(grid_.ncells) + 2);
+  behind_.assign(n_, 0);
+  crossed_ever_.assign(n_, 0);
+
+  // Walls: sorted by cell once; every one must lie in the box.
+  std::vector<Index> wkey(nb_), wperm(nb_), wslot(nb_);
+  for (Index i = 0; i < nb_; ++i) {
+    const Vec<Dim> r = particles::load<Dim>(wall_pos.data(), nb_, i);
+    wkey[i] = grid_.key(r);
+    if (wkey[i] == grid_.ncells) {
+      std::ostringstream s;
+      s << "wall particle " << i << " at (";
+      for (int d = 0; d < Dim; ++d) s << (d ? ", " : "") << r[d];
+      s << ") lies outside the domain box";
+      throw std::invalid_argument(s.str());
+    }
+  }
+  bcell_start_.resize(static_cast<std::size_t>(grid_.ncells) + 2);
+  if (nb_ > 0) {
+    std::vector<Index> wid(nb_);
+    for (Index i = 0; i < nb_; ++i) wid[i] = i;
+    be::counting_sort(wkey.data(), nb_, grid_.ncells + 1, bcell_start_.data(), wperm.data(), wslot.data(),
+                      wid.data());
+    std::vector<Real> s;
+    permute(wall_pos, wperm, nb_, s);
+    permute(wall_normal, wperm, nb_, s);
+  } else {
+    for (auto& c : bcell_start_) c = 0;
+  }
+  wpos_ = std::move(wall_pos);
+  wnrm_ = std::move(wall_normal);
+
+  sort_fluid();
+  if (n_active_ != n_) {
+    for (Index i = n_active_; i < n_; ++i) {
+      const Vec<Dim> r = particles::load<Dim>(pos_.data(), n_, i);
+      std::ostringstream s;
+      s << (n_ - n_active_) << " fluid particles lie outside the domain box, e.g. particle " << id_[i] << " at (";
+      for (int d = 0; d < Dim; ++d) s << (d ? ", " : "") << r[d];
+      s << ")";
+      throw std::invalid_argument(s.str());
+    }
+  }
+  scan_state();
+  require(nonfinite_ == 0, "fluid velocities or densities are not finite");
+  refresh_diagnostics();
+}
+
+template <int Dim, class Kernel>
+void Solver<Dim, Kernel>::set_params(const SolverParams& p) {
+  require(p.dp == p_.dp && p.h == p_.h && p.rho0 == p_.rho0 && p.gamma == p_.gamma,
+          "set_params: dp, h, rho0 and gamma are fixed for the life of a solver");
+  require(p.cell_factor == p_.cell_factor && p.compute_dudt == p_.compute_dudt,
+          "set_params: cell_factor and compute_dudt are fixed for the life of a solver");
+  for (int d = 0; d < 3; ++d)
+    require(p.domain_lo[d] == p_.domain_lo[d] && p.domain_hi[d] == p_.domain_hi[d],
+            "set_params: the domain box is fixed for the life of a solver");
+  require(p.cs_min > 0 && p.C_cv > 0 && p.C_f > 0, "cs_min, C_cv and C_f must be positive");
+  require(p.lj_r0 > 0 && p.lj_r0 <= 2 * p.h, "lj_r0 must lie in (0, 2h]");
+  p_ = p;
+  scan_state();
+}
+
+template <int Dim, class Kernel>
+void Solver<Dim, Kernel>::sort_fluid() {
+  const neighbors::CellGrid<Dim> g = grid_;
+  const Real* pos = pos_.data();
+  const Index n = n_;
+  Index* key = key_.data();
+  be::parallel_for(n, [&](std::int64_t i) {
+    key[i] = g.key(particles::load<Dim>(pos, n, static_cast<Index>(i)));
+  });
+  be::counting_sort(key_.data(), n_, grid_.ncells + 1, cell_start_.data(), perm_.data(), slot_.data(),
+                    id_.data());
+  permute(pos_, perm_, n_, scratch_);
+  permute(vel_, perm_, n_, scratch_);
+  permute(rho_, perm_, n_, scratch_);
+  permute(pos0_, perm_, n_, scratch_);
+  permute(vel0_, perm_, n_, scratch_);
+  permute(rho0_, perm_, n_, scratch_);
+  permute(id_, perm_, n_, iscratch_);
+  n_active_ = cell_start_[grid_.ncells];
+}
+
+template <int Dim, class Kernel>
+void Solver<Dim, Kernel>::compute_prho2() {
+  const physics::TaitEOS eos = physics::TaitEOS::make(Real(p_.rho0), Real(cs_), Real(p_.gamma));
+  const Real* rho = rho_.data();
+  Real* out = prho2_.data();
+  be::parallel_for(n_active_, [&](std::int64_t i) { out[i] = eos.pressure(rho[i]) / (rho[i] * rho[i]); });
+}
+
+template <int Dim, class Kernel>
+void Solver<Dim, Kernel>::gather_rates(bool wall_check) {
+  interactions::FluidRates<Dim, Kernel> f;
+  const Real h = Real(p_.h);
+  f.kernel = Kernel::make(h);
+  f.visc = physics::Monaghan1994::make(h, Real(p_.beta), Real(p_.eta2_factor));
+  f.xsph = physics::XSPH{Real(p_.xsph_eps)};
+  f.delta = physics::DeltaSPHMolteni2009::make(Real(p_.delta), h, Real(cs_));
+  f.use_delta = p_.density_filter == DensityFilter::delta_sph_molteni2009;
+  f.lj = physics::LennardJones::make(Real(p_.lj_D), Real(p_.lj_r0), p_.lj_p1, p_.lj_p2);
+  f.grid = grid_;
+  f.cell_start = cell_start_.data();
+  f.bcell_start = bcell_start_.data();
+  f.fluid = particles::FluidView<Dim>{pos_.data(), vel_.data(), rho_.data(), prho2_.data(), nullptr, n_};
+  f.wall = particles::BoundaryView<Dim>{wpos_.data(), wnrm_.data(), nb_};
+  f.out = particles::RatesView<Dim>{drdt_.data(), dvdt_.data(), drho_.data(),
+                                    dudt_.empty() ? nullptr : dudt_.data(), n_};
+  for (int d = 0; d < Dim; ++d) f.gravity[d] = Real(p_.gravity[d]);
+  f.mass = Real(mass_);
+  f.cs = Real(cs_);
+  f.alpha = Real(p_.alpha);
+  f.behind = wall_check ? behind_.data() : nullptr;
+  be::parallel_for_dynamic(n_active_, [&](std::int64_t a) { f(static_cast<Index>(a)); });
+  // inactive (out-of-box) particles are frozen: zero rates
+  for (Index i = n_active_; i < n_; ++i) {
+    for (int d = 0; d < Dim; ++d) drdt_[d * n_ + i] = dvdt_[d * n_ + i] = Real(0);
+    drho_[i] = Real(0);
+    if (!dudt_.empty()) dudt_[i] = Real(0);
+    behind_[i] = 0;
+  }
+}
+
+template <int Dim, class Kernel>
+void Solver<Dim, Kernel>::update_stage(int stage, double dt) {
+  const integrators::TvdRk3Stage s = integrators::TvdRk3Stage::of(stage);
+  const Real h = Real(dt);
+  const Index n = n_, na = n_active_;
+  Real *pos = pos_.data(), *vel = vel_.data(), *rho = rho_.data();
+  const Real *pos0 = pos0_.data(), *vel0 = vel0_.data(), *rho0 = rho0_.data();
+  const Real *drdt = drdt_.data(), *dvdt = dvdt_.data(), *drho = drho_.data();
+  be::parallel_for(na, [&](std::int64_t i) {
+    for (int d = 0; d < Dim; ++d) {
+      const std::int64_t k = d * n + i;
+      pos[k] = s.update(pos0[k], pos[k], drdt[k], h);
+      vel[k] = s.update(vel0[k], vel[k], dvdt[k], h);
+    }
+    rho[i] = s.update(rho0[i], rho[i], drho[i], h);
+  });
+}
+
+template <int Dim, class Kernel>
+void Solver<Dim, Kernel>::density_filter() {
+  if (p_.density_filter != DensityFilter::sigma_clip || n_active_ < 2) return;
+  const Real* rho = rho_.data();
+  const double n = n_active_;
+  const double mean =
+      be::reduce(n_active_, 0.0, [&](std::int64_t i) { return double(rho[i]); }, [](double a, double b) { return a + b; }) /
+      n;
+  const double var = be::reduce(
+                         n_active_, 0.0,
+                         [&](std::int64_t i) {
+                           const double d = rho[i] - mean;
+                           return d * d;
+                         },
+                         [](double a, double b) { return a + b; }) /
+                     n;
+  const physics::SigmaClip clip = physics::SigmaClip::make(mean, std::sqrt(var), p_.sigma_k);
+  Real* r = rho_.data();
+  be::parallel_for(n_active_, [&](std::int64_t i) { r[i] = clip.apply(r[i]); });
+}
+
+template <int Dim, class Kernel>
+void Solver<Dim, Kernel>::scan_state() {
+  const Real *vel = vel_.data(), *rho = rho_.data();
+  const Index n = n_;
+  const Sums s = be::reduce(
+      n_active_, Sums{},
+      [&](std::int64_t i) {
+        double v2 = 0.0;
+        for (int d = 0; d < Dim; ++d) v2 += double(vel[d * n + i]) * vel[d * n + i];
+        const bool bad = !std::isfinite(v2) || !std::isfinite(rho[i]) || rho[i] <= Real(0);
+        return Sums{bad ? 0.0 : v2, bad ? 1.0 : 0.0};
+      },
+      [](Sums a, Sums b) { return Sums{a.a > b.a ? a.a : b.a, a.b + b.b}; });
+  max_v_ = std::sqrt(s.a);
+  nonfinite_ = static_cast<std::int64_t>(s.b);
+  cs_ = integrators::sound_speed(max_v_, p_.cs_factor, p_.cs_min);
+}
+
+template <int Dim, class Kernel>
+Status Solver<Dim, Kernel>::step_once(double dt_cap) {
+  // u^n, sorted; cs from u^n (scan_state at the end of the previous step)
+  sort_fluid();
+  std::copy(pos_.begin(), pos_.end(), pos0_.begin());
+  std::copy(vel_.begin(), vel_.end(), vel0_.begin());
+  std::copy(rho_.begin(), rho_.end(), rho0_.begin());
+  double dt = 0.0;
+  for (int stage = 0; stage < integrators::kTvdRk3Stages; ++stage) {
+    if (stage > 0) sort_fluid();
+    compute_prho2();
+    gather_rates(stage == 0);
+    if (stage == 0) {
+      const Real* a = dvdt_.data();
+      const Index n = n_;
+      const double max_a2 = be::reduce(
+          n_active_, 0.0,
+          [&](std::int64_t i) {
+            double s = 0.0;
+            for (int d = 0; d < Dim; ++d) s += double(a[d * n + i]) * a[d * n + i];
+            return s;
+          },
+          [](double x, double y) { return x > y ? x : y; });
+      // behind-wall flags of u^n -> ids that ever crossed
+      for (Index i = 0; i < n_active_; ++i)
+        if (behind_[i]) crossed_ever_[id_[i]] = 1;
+      dt = integrators::time_step(p_.h, cs_, p_.alpha, std::sqrt(max_a2), p_.C_cv, p_.C_f);
+      if (!(dt >= p_.dt_min)) {
+        std::ostringstream s;
+        s << "time step collapsed to " << dt << " s (floor dt_min = " << p_.dt_min << " s) at t = " << t_
+          << " s: max |dv/dt| = " << std::sqrt(max_a2) << " m/s^2, cs = " << cs_ << " m/s";
+        diag_.message = s.str();
+        return Status::dt_collapse;
+      }
+      if (dt > dt_cap) dt = dt_cap;
+    }
+    update_stage(stage, dt);
+  }
+  density_filter();
+  scan_state();
+  if (nonfinite_ > 0) {
+    // keep the last good state: u^n is still in the base buffers
+    std::ostringstream s;
+    s << nonfinite_ << " fluid particles got a non-finite or non-positive velocity/density in the step from t = "
+      << t_ << " s (dt = " << dt << " s); state restored to t = " << t_ << " s";
+    diag_.message = s.str();
+    std::copy(pos0_.begin(), pos0_.end(), pos_.begin());
+    std::copy(vel0_.begin(), vel0_.end(), vel_.begin());
+    std::copy(rho0_.begin(), rho0_.end(), rho_.begin());
+    scan_state();
+    return Status::non_finite;
+  }
+  t_ += dt;
+  dt_ = dt;
+  ++steps_;
+  return Status::ok;
+}
+
+template <int Dim, class Kernel>
+Status Solver<Dim, Kernel>::step(std::int64_t n) {
+  diag_.status = Status::ok;
+  for (std::int64_t k = 0; k < n; ++k) {
+    const Status s = step_once(1.0e30);
+    if (s != Status::ok) return diag_.status = s;
+  }
+  return Status::ok;
+}
+
+template <int Dim, class Kernel>
+Status Solver<Dim, Kernel>::advance(double t_end, std::int64_t max_steps) {
+  diag_.status = Status::ok;
+  for (std::int64_t k = 0; k < max_steps; ++k) {
+    const double left = t_end - t_;
+    if (left <= 1e-12 * (1.0 + std::abs(t_end))) break;
+    const Status s = step_once(left);
+    if (s != Status::ok) return diag_.status = s;
+  }
+  if (std::abs(t_end - t_) <= 1e-12 * (1.0 + std::abs(t_end))) t_ = t_end;  // land exactly
+  return Status::ok;
+}
+
+template <int Dim, class Kernel>
+void Solver<Dim, Kernel>::evaluate_rates() {
+  sort_fluid();
+  compute_prho2();
+  gather_rates(true);
+}
+
+template <int Dim, class Kernel>
+std::int64_t Solver<Dim, Kernel>::count_pairs() {
+  sort_fluid();
+  const Kernel k = Kernel::make(Real(p_.h));
+  const Real supp2 = k.support() * k.support();
+  const Real r02 = Real(p_.lj_r0 * p_.lj_r0);
+  const neighbors::CellGrid<Dim> g = grid_;
+  const Index *cs = cell_start_.data(), *bcs = bcell_start_.data();
+  const Real *pos = pos_.data(), *wpos = wpos_.data();
+  const Index n = n_, nb = nb_;
+  return be::reduce(
+      n_active_, std::int64_t(0),
+      [&](std::int64_t a) {
+        const Vec<Dim> ra = particles::load<Dim>(pos, n, static_cast<Index>(a));
+        int c[Dim];
+        g.coords(ra, c);
+        std::int64_t cnt = 0;
+        neighbors::for_each_neighbor_run(g, cs, c, [&](Index b0, Index b1) {
+          for (Index b = b0; b < b1; ++b)
+            if (b != a && norm2(ra - particles::load<Dim>(pos, n, b)) < supp2) ++cnt;
+        });
+        neighbors::for_each_neighbor_run(g, bcs, c, [&](Index b0, Index b1) {
+          for (Index b = b0; b < b1; ++b)
+            if (norm2(ra - particles::load<Dim>(wpos, nb, b)) < r02) ++cnt;
+        });
+        return cnt;
+      },
+      [](std::int64_t x, std::int64_t y) { return x + y; });
+}
+
+template <int Dim, class Kernel>
+std::vector<Real> Solver<Dim, Kernel>::pressure() const {
+  const physics::TaitEOS eos = physics::TaitEOS::make(Real(p_.rho0), Real(cs_), Real(p_.gamma));
+  std::vector<Real> p(n_);
+  for (Index i = 0; i < n_; ++i) p[i] = eos.pressure(rho_[i]);
+  return p;
+}
+
+template <int Dim, class Kernel>
+std::size_t Solver<Dim, Kernel>::bytes_allocated() const {
+  auto b = [](const auto& v) { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
+  return b(pos_) + b(vel_) + b(rho_) + b(pos0_) + b(vel0_) + b(rho0_) + b(drdt_) + b(dvdt_) + b(drho_) +
+         b(dudt_) + b(prho2_) + b(id_) + b(key_) + b(perm_) + b(slot_) + b(cell_start_) + b(scratch_) +
+         b(iscratch_) + b(behind_) + b(crossed_ever_) + b(wpos_) + b(wnrm_) + b(bcell_start_);
+}
+
+template <int Dim, class Kernel>
+void Solver<Dim, Kernel>::refresh_diagnostics() {
+  // rates and wall flags of the state being reported (one gather pass; no state change)
+  evaluate_rates();
+  for (Index i = 0; i < n_active_; ++i)
+    if (behind_[i]) crossed_ever_[id_[i]] = 1;
+  const Real *pos = pos_.data(), *vel = vel_.data(), *rho = rho_.data();
+  const Index n = n_;
+  const double m = mass_;
+  double g[3] = {p_.gravity[0], p_.gravity[1], p_.gravity[2]};
+  const Sums e = be::reduce(
+      n_active_, Sums{},
+      [&](std::int64_t i) {
+        double v2 = 0.0, gr = 0.0;
+        for (int d = 0; d < Dim; ++d) {
+          v2 += double(vel[d * n + i]) * vel[d * n + i];
+          gr += g[d] * pos[d * n + i];
+        }
+        return Sums{0.5 * m * v2, -m * gr};
+      },
+      [](Sums a, Sums b) { return Sums{a.a + b.a, a.b + b.b}; });
+  const Sums r = be::reduce(
+      n_active_, Sums{}, [&](std::int64_t i) { return Sums{double(rho[i]), double(rho[i]) * rho[i]}; },
+      [](Sums a, Sums b) { return Sums{a.a + b.a, a.b + b.b}; });
+  diag_.t = t_;
+  diag_.dt = dt_;
+  diag_.cs = cs_;
+  diag_.steps = steps_;
+  diag_.e_kin = e.a;
+  diag_.e_pot = e.b;
+  diag_.max_v = max_v_;
+  diag_.n_fluid = n_;
+  diag_.n_boundary = nb_;
+  diag_.n_out = n_ - n_active_;
+  const double na = n_active_ > 0 ? double(n_active_) : 1.0;
+  diag_.rho_mean = r.a / na;
+  diag_.rho_std = std::sqrt(std::max(0.0, r.b / na - diag_.rho_mean * diag_.rho_mean));
+  Index behind = 0, ever = 0;
+  for (Index i = 0; i < n_active_; ++i) behind += behind_[i];
+  for (Index i = 0; i < n_; ++i) ever += crossed_ever_[i];
+  diag_.n_behind_wall = behind;
+  diag_.n_crossed_ever = ever;
+}
+
+#define RIADA_INSTANTIATE(DIM, KERNEL, NAME) template class Solver<DIM, KERNEL>;
+RIADA_FOR_EACH_VARIANT(RIADA_INSTANTIATE)
+
+}  // namespace riada

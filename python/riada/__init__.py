@@ -1,0 +1,15 @@
+"""riada: weakly-compressible SPH for hydraulic engineering.
+
+    import riada
+    sim = riada.setups.lobovsky_dam_break(H=0.3, dp=0.02)
+    sim.advance(1.0)
+    print(sim.diagnostics)
+"""
+
+__version__ = "0.1.0"
+
+from . import geometry, setups  # noqa: E402
+from .params import PhysicsParams  # noqa: E402
+from .simulation import Diagnostics, Simulation, SimulationError  # noqa: E402
+
+__all__ = ["Diagnostics", "PhysicsParams", "Simulation", "SimulationError", "geometry", "setups", "__version__"]

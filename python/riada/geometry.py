@@ -1,0 +1,120 @@
+"""Geometry helpers for the cases everyone starts with: fluid blocks on a cubic
+lattice and the walls of a rectangular tank as boundary particles.
+
+Lattice convention (documented in docs/theory/geometry.md), as a lattice-based
+pre-processor (DualSPHysics' GenCase) does it: fluid and walls share one cubic
+lattice of spacing ``dp`` anchored on the tank's inner corner. A tank whose size is
+not a multiple of ``dp`` is snapped up to the next lattice plane (``Tank.snapped``;
+at most ``dp`` wider), so every wall lies on a lattice plane. A fluid block takes the
+nodes ``origin + k * dp`` in ``(lo, hi]`` that do not lie on a wall. The first fluid
+layer then sits one ``dp`` from the wall particles, just outside the Lennard-Jones
+range (r0 = dp - 0.1 mm): the fluid starts at rest, with no wall kick. This gives
+the paper's Table 2 counts for H30 (3150 / 7200 / 25200 / 208800) and for H60 at
+0.01 and 0.005 m (50400 / 417600); at 0.02 and 0.015 m H60 gets one more layer
+than the paper (6300 vs 6090, 14400 vs 14040), whose volumes imply 29 and 39
+layers for a 0.60 m column, i.e. a rounding in the paper's own set-up.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+_TOL = 1e-6  # in units of dp: nodes on a face within this count as on it
+
+
+def fill_box(lo, hi, dp: float, origin=None) -> np.ndarray:
+    """Lattice nodes ``origin + k*dp`` inside the box ``(lo, hi]``; shape (n, dim)."""
+    lo = np.asarray(lo, dtype=float)
+    hi = np.asarray(hi, dtype=float)
+    if lo.shape != hi.shape or lo.ndim != 1 or lo.size not in (2, 3):
+        raise ValueError(f"fill_box: lo and hi must be 2 or 3 coordinates, got {lo} and {hi}")
+    if np.any(hi <= lo):
+        raise ValueError(f"fill_box: the box is empty (lo = {lo.tolist()}, hi = {hi.tolist()})")
+    if dp <= 0:
+        raise ValueError(f"fill_box: dp must be positive, got {dp}")
+    origin = lo if origin is None else np.asarray(origin, dtype=float)
+    axes = []
+    for d in range(lo.size):
+        k0 = int(np.floor((lo[d] - origin[d]) / dp + _TOL)) + 1
+        k1 = int(np.floor((hi[d] - origin[d]) / dp + _TOL))
+        axes.append(origin[d] + dp * np.arange(k0, k1 + 1))
+    mesh = np.meshgrid(*axes, indexing="ij")
+    return np.stack([m.ravel() for m in mesh], axis=1)
+
+
+@dataclass(frozen=True)
+class Tank:
+    """A rectangular tank: inner box [lo, hi], walls on its faces, top open or closed."""
+
+    lo: tuple[float, ...]
+    hi: tuple[float, ...]
+    open_top: bool = True
+
+    @property
+    def dim(self) -> int:
+        return len(self.lo)
+
+    def snapped(self, dp: float) -> "Tank":
+        """The same tank with each size rounded up to a whole number of dp, so that
+        its walls lie on the fluid lattice."""
+        lo, hi = np.asarray(self.lo, float), np.asarray(self.hi, float)
+        n = np.ceil((hi - lo) / dp - _TOL)
+        return Tank(tuple(lo), tuple(lo + n * dp), self.open_top)
+
+    def _faces(self):
+        """(axis, side) of every wall face; side 0 = lower face, 1 = upper face."""
+        top = self.dim - 1
+        return [(d, s) for d in range(self.dim) for s in (0, 1) if not (self.open_top and d == top and s == 1)]
+
+    def wall_particles(self, spacing: float) -> tuple[np.ndarray, np.ndarray]:
+        """Boundary particles on the wall faces at (at most) `spacing`, with unit
+        normals pointing into the tank (averaged on edges and corners)."""
+        lo, hi = np.asarray(self.lo, float), np.asarray(self.hi, float)
+        if spacing <= 0:
+            raise ValueError(f"wall spacing must be positive, got {spacing}")
+        n = np.maximum(1, np.ceil((hi - lo) / spacing - _TOL).astype(int))  # intervals per axis
+        idx_parts, nrm_parts = [], []
+        for axis, side in self._faces():
+            ranges = [np.arange(n[d] + 1) if d != axis else np.array([side * n[d]]) for d in range(self.dim)]
+            grid = np.stack([g.ravel() for g in np.meshgrid(*ranges, indexing="ij")], axis=1)
+            normal = np.zeros(self.dim)
+            normal[axis] = 1.0 if side == 0 else -1.0
+            idx_parts.append(grid)
+            nrm_parts.append(np.broadcast_to(normal, grid.shape))
+        # nodes shared by two or three faces (edges, corners) appear once, normals summed
+        idx, inverse = np.unique(np.concatenate(idx_parts), axis=0, return_inverse=True)
+        nrm = np.zeros((len(idx), self.dim))
+        np.add.at(nrm, inverse.ravel(), np.concatenate(nrm_parts))
+        pos = lo + idx * (hi - lo) / n
+        nrm /= np.linalg.norm(nrm, axis=1, keepdims=True)
+        return pos, nrm
+
+    def clear_of_walls(self, points: np.ndarray, clearance: float) -> np.ndarray:
+        """Mask of the points inside the tank and farther than `clearance` from every wall."""
+        points = np.asarray(points, float)
+        lo, hi = np.asarray(self.lo, float), np.asarray(self.hi, float)
+        ok = np.ones(len(points), bool)
+        c = clearance
+        for axis, side in self._faces():
+            if side == 0:
+                ok &= points[:, axis] - lo[axis] > c
+            else:
+                ok &= hi[axis] - points[:, axis] > c
+        return ok
+
+    def fill(self, lo, hi, dp: float) -> np.ndarray:
+        """Fluid block (lo, hi] on the tank-anchored lattice, without the nodes on (or
+        closer than dp/2 to) a wall. Use it on a tank snapped to dp."""
+        pts = fill_box(lo, hi, dp, origin=self.lo)
+        return pts[self.clear_of_walls(pts, 0.5 * dp)]
+
+
+def hydrostatic_density(points: np.ndarray, surface: float, rho0: float, cs: float, g: float, gamma: float = 7.0):
+    """Tait density of a fluid at rest with its free surface at height `surface`
+    (last coordinate is up): p = rho0 g (surface - z), rho = rho0 (1 + p/B)^(1/gamma)."""
+    z = np.asarray(points)[:, -1]
+    B = rho0 * cs * cs / gamma
+    p = rho0 * abs(g) * np.maximum(surface - z, 0.0)
+    return rho0 * (1.0 + p / B) ** (1.0 / gamma)

@@ -1,0 +1,82 @@
+"""Typed solver parameters (SPEC §1), validated by pydantic and handed to the C++ core.
+
+Every field has one documented default; the ones without a sane default (``dp``,
+``cs_min``) are required. Names follow the paper (``dp``, ``rho0``, ``cs``, ``h``).
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+DensityFilterName = Literal["none", "sigma_clip", "delta_sph_molteni2009"]
+KernelName = Literal["wendland_c2", "cubic_spline"]
+
+
+class PhysicsParams(BaseModel):
+    """Physical and numerical parameters of the WCSPH engine (SI units)."""
+
+    model_config = ConfigDict(extra="forbid", validate_assignment=True)
+
+    dp: float = Field(gt=0, description="initial particle spacing (m)")
+    h_factor: float = Field(1.3, gt=0.5, le=3.0, description="smoothing length h = h_factor * dp")
+    rho0: float = Field(1000.0, gt=0, description="reference density (kg/m^3)")
+    gamma: float = Field(7.0, ge=1, description="Tait exponent")
+    cs_min: float = Field(gt=0, description="lower bound of the sound speed (m/s); paper: 7 for H30, 10 for H60")
+    cs_factor: float = Field(10.0, gt=0, description="cs = max(cs_factor * max|v|, cs_min) (paper eq. 7 text)")
+    alpha: float = Field(0.01, ge=0, description="Monaghan (1994) artificial viscosity alpha")
+    beta: float = Field(0.0, ge=0, description="Monaghan (1994) quadratic viscosity beta")
+    eta2_factor: float = Field(0.01, gt=0, description="eta^2 = eta2_factor * h^2 in mu_ab")
+    xsph_eps: float = Field(0.5, ge=0, le=1, description="XSPH epsilon")
+    gravity: tuple[float, ...] = Field((0.0, 0.0, -9.81), description="gravity vector (m/s^2), 2 or 3 components")
+    kernel: KernelName = Field("wendland_c2", description="smoothing kernel")
+    lj_D: float = Field(5.0, ge=0, description="Lennard-Jones wall strength D (m^2/s^2), paper eq. 6")
+    lj_p1: int = Field(4, ge=1, description="Lennard-Jones exponent p1")
+    lj_p2: int = Field(2, ge=1, description="Lennard-Jones exponent p2")
+    lj_r0: float | None = Field(None, gt=0, description="Lennard-Jones cut-off r0 (m); default dp - 0.1 mm")
+    density_filter: DensityFilterName = Field("sigma_clip", description="density treatment")
+    sigma_k: float = Field(2.0, gt=0, description="sigma clip: densities clipped to mean +- sigma_k * std")
+    delta: float = Field(0.1, ge=0, description="delta-SPH coefficient (Molteni & Colagrossi 2009)")
+    C_cv: float = Field(1.5, gt=0, description="time step: coefficient of the sound-speed limit (eq. 9)")
+    C_f: float = Field(0.3, gt=0, description="time step: coefficient of the force limit (eq. 9)")
+    dt_min: float = Field(1e-7, gt=0, description="a time step below this stops the run (collapse)")
+    cell_factor: float = Field(1.0, ge=1.0, description="neighbour cell size = cell_factor * 2h")
+
+    @model_validator(mode="after")
+    def _check(self) -> "PhysicsParams":
+        if len(self.gravity) not in (2, 3):
+            raise ValueError("gravity must have 2 or 3 components")
+        if self.lj_p1 <= self.lj_p2:
+            raise ValueError(f"lj_p1 ({self.lj_p1}) must exceed lj_p2 ({self.lj_p2}) for a repulsive wall")
+        r0 = self.resolved_lj_r0
+        if r0 <= 0 or r0 > 2 * self.h:
+            raise ValueError(f"lj_r0 = {r0} m must lie in (0, 2h = {2 * self.h} m]")
+        return self
+
+    @property
+    def h(self) -> float:
+        return self.h_factor * self.dp
+
+    @property
+    def resolved_lj_r0(self) -> float:
+        return self.lj_r0 if self.lj_r0 is not None else self.dp - 1e-4
+
+    def to_core(self, dim: int, domain_lo, domain_hi):
+        """The C++ SolverParams for a run in `dim` dimensions over the box [lo, hi)."""
+        from . import _core
+
+        if len(self.gravity) != dim:
+            raise ValueError(f"gravity has {len(self.gravity)} components but the run is {dim}D")
+        p = _core.SolverParams()
+        p.dp, p.h, p.rho0, p.gamma = self.dp, self.h, self.rho0, self.gamma
+        p.cs_min, p.cs_factor = self.cs_min, self.cs_factor
+        p.alpha, p.beta, p.eta2_factor, p.xsph_eps = self.alpha, self.beta, self.eta2_factor, self.xsph_eps
+        p.gravity = list(self.gravity) + [0.0] * (3 - dim)
+        p.lj_D, p.lj_r0, p.lj_p1, p.lj_p2 = self.lj_D, self.resolved_lj_r0, self.lj_p1, self.lj_p2
+        p.density_filter = getattr(_core.DensityFilter, self.density_filter)
+        p.sigma_k, p.delta = self.sigma_k, self.delta
+        p.C_cv, p.C_f, p.dt_min, p.cell_factor = self.C_cv, self.C_f, self.dt_min, self.cell_factor
+        p.domain_lo = list(map(float, domain_lo)) + [0.0] * (3 - dim)
+        p.domain_hi = list(map(float, domain_hi)) + [1.0] * (3 - dim)
+        return p

@@ -1,0 +1,231 @@
+"""riada.Simulation: the Python face of the C++ engine.
+
+Built from numpy arrays (fluid positions and velocities, wall particles and their
+normals) plus typed parameters. ``advance(t_end)`` and ``step(n)`` run the time loop
+in C++ with the GIL released; ``fields`` gives zero-copy views of the particle data;
+``diagnostics`` is refreshed after every call.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields as dc_fields
+
+import numpy as np
+
+from . import _core
+from .params import PhysicsParams
+
+_REAL = np.dtype(_core.real_dtype)
+
+
+class SimulationError(RuntimeError):
+    """The run went unstable (non-finite state, time-step collapse). The engine kept
+    the last good state; ``diagnostics`` describes it."""
+
+
+@dataclass(frozen=True)
+class Diagnostics:
+    """State of the run after the last engine call (SI units, fluid only)."""
+
+    t: float
+    dt: float
+    cs: float
+    steps: int
+    e_kin: float
+    e_pot: float
+    max_v: float
+    rho_mean: float
+    rho_std: float
+    n_fluid: int
+    n_boundary: int
+    n_out: int
+    n_behind_wall: int
+    n_crossed_ever: int
+
+    @property
+    def e_total(self) -> float:
+        return self.e_kin + self.e_pot
+
+    def as_dict(self) -> dict:
+        d = {f.name: getattr(self, f.name) for f in dc_fields(self)}
+        d["e_total"] = self.e_total
+        return d
+
+
+def _soa(a, dim: int, n: int, what: str) -> np.ndarray:
+    a = np.asarray(a, dtype=float)
+    if a.shape != (n, dim):
+        raise ValueError(f"{what}: expected shape ({n}, {dim}), got {a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{what}: contains non-finite values")
+    return np.ascontiguousarray(a.T, dtype=_REAL)
+
+
+def default_domain(points: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray]:
+    """Bounding box of all particles, padded by 4h on every side and, upwards, by the
+    box's own height as well (room for jets and spray before a particle counts as out)."""
+    lo = points.min(axis=0) - 4 * h
+    hi = points.max(axis=0) + 4 * h
+    hi[-1] += points[:, -1].max() - points[:, -1].min()
+    return lo, hi
+
+
+class Simulation:
+    """A WCSPH run: particles + parameters + the C++ solver.
+
+    Parameters
+    ----------
+    fluid_pos : (n, dim) array of fluid particle positions (m)
+    wall_pos, wall_normal : (nb, dim) arrays of boundary particles and unit normals
+        pointing into the fluid (used to detect particles that cross a wall)
+    params : PhysicsParams
+    fluid_vel : (n, dim) initial velocities (default zero)
+    fluid_rho : (n,) initial densities (default rho0)
+    domain : (lo, hi) of the box particles must stay in (default: `default_domain`)
+    threads : OpenMP threads (default: all)
+    """
+
+    def __init__(self, fluid_pos, wall_pos, wall_normal, params: PhysicsParams, fluid_vel=None, fluid_rho=None,
+                 domain=None, threads: int | None = None):
+        fluid_pos = np.asarray(fluid_pos, dtype=float)
+        if fluid_pos.ndim != 2 or fluid_pos.shape[1] not in (2, 3):
+            raise ValueError(f"fluid_pos: expected shape (n, 2) or (n, 3), got {fluid_pos.shape}")
+        n, dim = fluid_pos.shape
+        if n == 0:
+            raise ValueError("fluid_pos: no fluid particles")
+        wall_pos = np.asarray(wall_pos, dtype=float).reshape(-1, dim)
+        nb = len(wall_pos)
+        if fluid_vel is None:
+            fluid_vel = np.zeros((n, dim))
+        if fluid_rho is None:
+            fluid_rho = np.full(n, params.rho0)
+        fluid_rho = np.asarray(fluid_rho, dtype=float)
+        if fluid_rho.shape != (n,):
+            raise ValueError(f"fluid_rho: expected shape ({n},), got {fluid_rho.shape}")
+        if domain is None:
+            domain = default_domain(np.concatenate([fluid_pos, wall_pos]), params.h)
+        lo, hi = (np.asarray(x, dtype=float) for x in domain)
+        if lo.shape != (dim,) or hi.shape != (dim,):
+            raise ValueError(f"domain: lo and hi need {dim} coordinates each")
+        if threads is not None:
+            if threads < 1:
+                raise ValueError(f"threads must be >= 1, got {threads}")
+            _core.set_threads(threads)
+        self.params = params
+        self.dim = dim
+        self.domain = (lo, hi)
+        cls = getattr(_core, f"Solver{dim}D_{params.kernel}")
+        self._solver = cls(
+            params.to_core(dim, lo, hi),
+            _soa(fluid_pos, dim, n, "fluid_pos"),
+            _soa(fluid_vel, dim, n, "fluid_vel"),
+            np.ascontiguousarray(fluid_rho, dtype=_REAL),
+            _soa(wall_pos, dim, nb, "wall_pos"),
+            _soa(np.asarray(wall_normal, dtype=float).reshape(-1, dim), dim, nb, "wall_normal"),
+        )
+        self._diag = self._read_diagnostics()
+
+    # ---- running ----
+    def _check(self, status) -> Diagnostics:
+        raw = self._solver.diagnostics()
+        self._diag = self._make_diag(raw)
+        if status != _core.Status.ok:
+            raise SimulationError(f"{status.name}: {raw['message']}")
+        return self._diag
+
+    def advance(self, t_end: float, max_steps: int = 2**62) -> Diagnostics:
+        """Run until simulated time `t_end` (the last step is shortened to land on it)."""
+        if t_end < self.time:
+            raise ValueError(f"t_end = {t_end} s lies before the current time {self.time} s")
+        return self._check(self._solver.advance(float(t_end), int(max_steps)))
+
+    def step(self, n: int = 1) -> Diagnostics:
+        """Run `n` full time steps."""
+        return self._check(self._solver.step(int(n)))
+
+    def update_params(self, **changes) -> None:
+        """Change runtime physics (alpha, walls, filters, dt coefficients, gravity...).
+        dp, h_factor, rho0, gamma, kernel and cell_factor are fixed for a run."""
+        fixed = {"dp", "h_factor", "rho0", "gamma", "kernel", "cell_factor"} & changes.keys()
+        if fixed:
+            raise ValueError(f"cannot change {sorted(fixed)} of a running simulation")
+        params = self.params.model_copy(update=changes)
+        params = PhysicsParams.model_validate(params.model_dump())
+        self._solver.set_params(params.to_core(self.dim, *self.domain))
+        self.params = params
+        self._diag = self._read_diagnostics()
+
+    def settle(self, duration: float, alpha: float = 0.5) -> Diagnostics:
+        """Let a fluid at rest find its equilibrium against the walls: run `duration`
+        seconds with a strong viscosity `alpha`, then zero the velocities and the clock
+        and restore the parameters. The Lennard-Jones walls give no kernel support, so
+        the wall layers sink a little into the wall potential before the fluid is still
+        (SPEC §1 walls); this removes that transient from the run that follows."""
+        saved = self.params.alpha
+        self.update_params(alpha=alpha)
+        try:
+            self.advance(self.time + duration)
+        finally:
+            self.update_params(alpha=saved)
+        self._solver.vel()[:] = 0.0
+        self._solver.set_time(0.0)
+        self._solver.sync()
+        self._diag = self._read_diagnostics()
+        return self._diag
+
+    # ---- reading ----
+    @staticmethod
+    def _make_diag(raw: dict) -> Diagnostics:
+        return Diagnostics(**{f.name: raw[f.name] for f in dc_fields(Diagnostics)})
+
+    def _read_diagnostics(self) -> Diagnostics:
+        return self._make_diag(self._solver.diagnostics())
+
+    @property
+    def diagnostics(self) -> Diagnostics:
+        return self._diag
+
+    @property
+    def time(self) -> float:
+        return self._solver.time
+
+    @property
+    def n_fluid(self) -> int:
+        return self._solver.n_fluid
+
+    @property
+    def mass(self) -> float:
+        """Mass of one fluid particle, rho0 dp^dim."""
+        return self.params.rho0 * self.params.dp**self.dim
+
+    @property
+    def fields(self) -> dict[str, np.ndarray]:
+        """Views of the fluid fields in the engine's current (cell-sorted) order; valid
+        until the next advance()/step(). ``id`` maps each row to its original particle."""
+        s = self._solver
+        return {
+            "id": s.id(),
+            "position": s.pos().T,
+            "velocity": s.vel().T,
+            "density": s.rho(),
+            "pressure": s.pressure(),
+            "acceleration": s.dvdt().T,
+        }
+
+    def fields_by_id(self) -> dict[str, np.ndarray]:
+        """Copies of the fluid fields in original particle order."""
+        f = self.fields
+        order = np.argsort(f["id"])
+        return {k: np.array(v[order]) for k, v in f.items() if k != "id"}
+
+    @property
+    def walls(self) -> tuple[np.ndarray, np.ndarray]:
+        return self._solver.wall_pos().T, self._solver.wall_normal().T
+
+    def count_pairs(self) -> int:
+        """Fluid-fluid pairs within 2h plus fluid-wall pairs within r0 (benchmarks)."""
+        return self._solver.count_pairs()
+
+    @property
+    def bytes_allocated(self) -> int:
+        return self._solver.bytes_allocated
