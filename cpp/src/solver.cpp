@@ -139,6 +139,7 @@ void Solver<Dim, Kernel>::set_params(const SolverParams& p) {
     require(p.domain_lo[d] == p_.domain_lo[d] && p.domain_hi[d] == p_.domain_hi[d],
             "set_params: the domain box is fixed for the life of a solver");
   require(p.cs_min > 0 && p.C_cv > 0 && p.C_f > 0, "cs_min, C_cv and C_f must be positive");
+  require(p.damping >= 0, "damping must be >= 0");
   require(p.lj_r0 > 0 && p.lj_r0 <= 2 * p.h, "lj_r0 must lie in (0, 2h]");
   p_ = p;
   scan_state();
@@ -194,6 +195,7 @@ void Solver<Dim, Kernel>::gather_rates(bool wall_check) {
   f.mass = Real(mass_);
   f.cs = Real(cs_);
   f.alpha = Real(p_.alpha);
+  f.damping = Real(p_.damping);
   f.behind = wall_check ? behind_.data() : nullptr;
   be::parallel_for_dynamic(n_active_, [&](std::int64_t a) { f(static_cast<Index>(a)); });
   // inactive (out-of-box) particles are frozen: zero rates

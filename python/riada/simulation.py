@@ -155,18 +155,19 @@ class Simulation:
         self.params = params
         self._diag = self._read_diagnostics()
 
-    def settle(self, duration: float, alpha: float = 0.5) -> Diagnostics:
-        """Let a fluid at rest find its equilibrium against the walls: run `duration`
-        seconds with a strong viscosity `alpha`, then zero the velocities and the clock
-        and restore the parameters. The Lennard-Jones walls give no kernel support, so
-        the wall layers sink a little into the wall potential before the fluid is still
-        (SPEC §1 walls); this removes that transient from the run that follows."""
-        saved = self.params.alpha
-        self.update_params(alpha=alpha)
+    def settle(self, duration: float = 1.0, damping: float = 20.0) -> Diagnostics:
+        """Let a fluid at rest find its equilibrium against the walls, then start the
+        clock: run `duration` seconds with dynamic relaxation (dv/dt -= damping * v,
+        which damps every mode at the same rate, unlike a larger viscosity), then zero
+        the velocities and the time. Lennard-Jones walls give the fluid no kernel
+        support, so the layers next to a wall sink a little into the wall potential
+        before the fluid is in equilibrium (docs/theory/walls.md)."""
+        saved = self.params.damping
+        self.update_params(damping=damping)
         try:
             self.advance(self.time + duration)
         finally:
-            self.update_params(alpha=saved)
+            self.update_params(damping=saved)
         self._solver.vel()[:] = 0.0
         self._solver.set_time(0.0)
         self._solver.sync()

@@ -35,12 +35,13 @@ struct SolverParams {
   DensityFilter density_filter = DensityFilter::sigma_clip;
   double sigma_k = 2.0;        // clip to mean +- sigma_k * std
   double delta = 0.1;          // delta-SPH coefficient
-  double C_cv = 1.5;
+  double C_cv = 1.0;           // paper 1.5 is unstable (docs/theory/time_step.md)
   double C_f = 0.3;
   double dt_min = 1.0e-7;      // a step below this is a collapse: stop
   double domain_lo[3] = {0.0, 0.0, 0.0};
   double domain_hi[3] = {1.0, 1.0, 1.0};
   double cell_factor = 1.0;    // cell size = cell_factor * 2h (>= 1)
+  double damping = 0.0;        // dv/dt -= damping * v (1/s): dynamic relaxation, settling only
   bool compute_dudt = false;   // U_corr hook (SPEC §3)
 };
 

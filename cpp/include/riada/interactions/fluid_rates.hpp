@@ -2,6 +2,7 @@
 // everything the stage needs (SPEC §1):
 //   drho_a/dt = sum_b m v_ab . grad_a W_ab  [+ delta-SPH diffusion]
 //   dv_a/dt   = - sum_b m (P_a + P_b + Pi_ab) grad_a W_ab + g + sum_walls f_LJ
+//               [- damping v_a: dynamic relaxation, used only to settle a fluid at rest]
 //   dr_a/dt   = v_a + eps sum_b (m / rhobar_ab) v_ba W_ab                (XSPH)
 //   du_a/dt   = P_a sum_b m v_ab . grad_a W_ab                           (eq. 17 hook)
 // with P = p / rho^2. Writes only particle a (house rule 2).
@@ -31,7 +32,7 @@ struct FluidRates {
   particles::BoundaryView<Dim> wall;
   particles::RatesView<Dim> out;
   Vec<Dim> gravity;
-  Real mass, cs, alpha;
+  Real mass, cs, alpha, damping;
   bool use_delta;
   // Wall-crossing check (optional): behind[a] = 1 when the nearest wall particle's
   // normal says a is on the solid side.
@@ -89,6 +90,7 @@ struct FluidRates {
     if (behind) behind[a] = (nearest < wall.n && dot(ra - wall.r(nearest), wall.nrm(nearest)) < Real(0)) ? 1 : 0;
 
     acc += gravity;
+    if (damping > Real(0)) acc -= va * damping;
     particles::store<Dim>(out.dvdt, out.n, a, acc);
     particles::store<Dim>(out.drdt, out.n, a, va + xs);
     out.drho[a] = cont + diff;

@@ -12,7 +12,7 @@ namespace riada::neighbors {
 
 template <int Dim>
 struct CellGrid {
-  Real lo[Dim];
+  Real lo[Dim], hi[Dim];  // the domain box [lo, hi); the cells cover it (and a little more)
   Real inv_cell;
   Real cell;
   int n[Dim];
@@ -26,6 +26,7 @@ struct CellGrid {
     g.ncells = 1;
     for (int d = 0; d < Dim; ++d) {
       g.lo[d] = static_cast<Real>(lo_[d]);
+      g.hi[d] = static_cast<Real>(hi_[d]);
       const double L = hi_[d] - lo_[d];
       int nd = static_cast<int>(std::ceil(L / cell_));
       g.n[d] = nd < 1 ? 1 : nd;
@@ -34,9 +35,10 @@ struct CellGrid {
     return g;
   }
 
-  // Cell coordinates of a point; false when outside the grid (or NaN).
+  // Cell coordinates of a point; false when outside the box [lo, hi) (or NaN).
   RIADA_HD bool coords(const Vec<Dim>& r, int* c) const {
     for (int d = 0; d < Dim; ++d) {
+      if (!(r[d] >= lo[d] && r[d] < hi[d])) return false;
       const Real s = (r[d] - lo[d]) * inv_cell;
       if (!(s >= Real(0) && s < Real(n[d]))) return false;
       c[d] = static_cast<int>(s);

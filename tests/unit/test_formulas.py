@@ -1,0 +1,47 @@
+"""The pure formulas of SPEC §1 through the engine's own functions."""
+
+import math
+
+import numpy as np
+import pytest
+
+from riada._core import testing as T
+
+
+@pytest.mark.parametrize("cs", [7.0, 10.0, 30.0])
+def test_tait_round_trip(cs):
+    rho0 = 1000.0
+    assert T.tait_pressure(rho0, rho0, cs, 7.0) == 0.0
+    for rho in np.linspace(980.0, 1060.0, 17):
+        p = T.tait_pressure(rho, rho0, cs, 7.0)
+        assert math.isclose(p, rho0 * cs**2 / 7 * ((rho / rho0) ** 7 - 1), rel_tol=2e-4, abs_tol=0.05)
+        assert math.isclose(T.tait_density(p, rho0, cs, 7.0), rho, rel_tol=1e-5)
+    # the general-gamma branch
+    assert math.isclose(T.tait_density(T.tait_pressure(1010.0, rho0, cs, 5.0), rho0, cs, 5.0), 1010.0, rel_tol=1e-5)
+
+
+def test_lennard_jones():
+    D, r0 = 5.0, 0.0199
+    assert T.lj_factor(r0 * 1.001, D, r0, 4, 2) == 0.0
+    assert T.lj_factor(0.05, D, r0, 4, 2) == 0.0
+    for r in (0.5 * r0, 0.8 * r0, 0.99 * r0):
+        q = r0 / r
+        assert math.isclose(T.lj_factor(r, D, r0, 4, 2), D * (q**4 - q**2) / r**2, rel_tol=1e-5)
+        assert T.lj_factor(r, D, r0, 4, 2) > 0  # repulsive: f = factor * r_ab points away from the wall
+
+
+def test_monaghan_viscosity():
+    h = 0.026
+    assert T.monaghan_pi(+0.1, 1e-4, h, 0.01, 0.0, 10.0, 1000.0) == 0.0  # separating
+    pi = T.monaghan_pi(-0.1, 1e-4, h, 0.01, 0.0, 10.0, 1000.0)
+    mu = h * -0.1 / (1e-4 + 0.01 * h * h)
+    assert math.isclose(pi, -0.01 * 10.0 * mu / 1000.0, rel_tol=1e-5)
+    assert pi > 0
+
+
+def test_time_step_eqs_7_to_9():
+    h, cs, a = 0.026, 7.0, 9.81
+    dt = T.time_step(h, cs, 0.01, a, 1.5, 0.3)
+    assert math.isclose(dt, min(1.5 * h / (cs * (1 + 0.6 * 0.01)), 0.3 * math.sqrt(h / a)), rel_tol=1e-12)
+    assert math.isclose(T.time_step(h, cs, 0.01, 1e5, 1.5, 0.3), 0.3 * math.sqrt(h / 1e5), rel_tol=1e-12)
+    assert math.isclose(T.time_step(h, cs, 0.01, 0.0, 1.5, 0.3), 1.5 * h / (cs * 1.006), rel_tol=1e-12)
