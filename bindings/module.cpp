@@ -206,6 +206,7 @@ NB_MODULE(_core, m) {
   m.attr("openmp") = false;
 #endif
   m.def("max_threads", &riada::backend::max_threads);
+  m.def("num_procs", &riada::backend::num_procs);
   m.def("set_threads", &riada::backend::set_threads, "n"_a);
 
   nb::enum_<riada::DensityFilter>(m, "DensityFilter")

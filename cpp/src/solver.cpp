@@ -248,15 +248,20 @@ void Solver<Dim, Kernel>::density_filter() {
 
 template <int Dim, class Kernel>
 void Solver<Dim, Kernel>::scan_state() {
-  const Real *vel = vel_.data(), *rho = rho_.data();
-  const Index n = n_;
+  // max |v| over the active particles (they set cs); non-finite values anywhere:
+  // a particle whose position went NaN is sorted out of the box, and must still count.
+  const Real *pos = pos_.data(), *vel = vel_.data(), *rho = rho_.data();
+  const Index n = n_, na = n_active_;
   const Sums s = be::reduce(
-      n_active_, Sums{},
+      n_, Sums{},
       [&](std::int64_t i) {
-        double v2 = 0.0;
-        for (int d = 0; d < Dim; ++d) v2 += double(vel[d * n + i]) * vel[d * n + i];
-        const bool bad = !std::isfinite(v2) || !std::isfinite(rho[i]) || rho[i] <= Real(0);
-        return Sums{bad ? 0.0 : v2, bad ? 1.0 : 0.0};
+        double v2 = 0.0, r2 = 0.0;
+        for (int d = 0; d < Dim; ++d) {
+          v2 += double(vel[d * n + i]) * vel[d * n + i];
+          r2 += double(pos[d * n + i]) * pos[d * n + i];
+        }
+        const bool bad = !std::isfinite(v2) || !std::isfinite(r2) || !std::isfinite(rho[i]) || rho[i] <= Real(0);
+        return Sums{(bad || i >= na) ? 0.0 : v2, bad ? 1.0 : 0.0};
       },
       [](Sums a, Sums b) { return Sums{a.a > b.a ? a.a : b.a, a.b + b.b}; });
   max_v_ = std::sqrt(s.a);

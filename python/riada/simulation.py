@@ -82,7 +82,7 @@ class Simulation:
     fluid_vel : (n, dim) initial velocities (default zero)
     fluid_rho : (n,) initial densities (default rho0)
     domain : (lo, hi) of the box particles must stay in (default: `default_domain`)
-    threads : OpenMP threads (default: all)
+    threads : OpenMP threads for this simulation's calls (default: all processors)
     """
 
     def __init__(self, fluid_pos, wall_pos, wall_normal, params: PhysicsParams, fluid_vel=None, fluid_rho=None,
@@ -107,10 +107,10 @@ class Simulation:
         lo, hi = (np.asarray(x, dtype=float) for x in domain)
         if lo.shape != (dim,) or hi.shape != (dim,):
             raise ValueError(f"domain: lo and hi need {dim} coordinates each")
-        if threads is not None:
-            if threads < 1:
-                raise ValueError(f"threads must be >= 1, got {threads}")
-            _core.set_threads(threads)
+        if threads is not None and threads < 1:
+            raise ValueError(f"threads must be >= 1, got {threads}")
+        self.threads = threads or _core.num_procs()
+        _core.set_threads(self.threads)
         self.params = params
         self.dim = dim
         self.domain = (lo, hi)
@@ -137,10 +137,12 @@ class Simulation:
         """Run until simulated time `t_end` (the last step is shortened to land on it)."""
         if t_end < self.time:
             raise ValueError(f"t_end = {t_end} s lies before the current time {self.time} s")
+        _core.set_threads(self.threads)
         return self._check(self._solver.advance(float(t_end), int(max_steps)))
 
     def step(self, n: int = 1) -> Diagnostics:
         """Run `n` full time steps."""
+        _core.set_threads(self.threads)
         return self._check(self._solver.step(int(n)))
 
     def update_params(self, **changes) -> None:
@@ -155,7 +157,7 @@ class Simulation:
         self.params = params
         self._diag = self._read_diagnostics()
 
-    def settle(self, duration: float = 1.0, damping: float = 20.0) -> Diagnostics:
+    def settle(self, duration: float = 5.0, damping: float = 2.0) -> Diagnostics:
         """Let a fluid at rest find its equilibrium against the walls, then start the
         clock: run `duration` seconds with dynamic relaxation (dv/dt -= damping * v,
         which damps every mode at the same rate, unlike a larger viscosity), then zero

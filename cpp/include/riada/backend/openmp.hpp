@@ -25,6 +25,14 @@ inline int max_threads() {
 #endif
 }
 
+inline int num_procs() {
+#if defined(_OPENMP)
+  return omp_get_num_procs();
+#else
+  return 1;
+#endif
+}
+
 inline void set_threads(int n) {
 #if defined(_OPENMP)
   if (n > 0) omp_set_num_threads(n);

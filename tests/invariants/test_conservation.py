@@ -1,0 +1,70 @@
+"""Invariants of the engine: pair antisymmetry (internal forces conserve momentum),
+mass and particle identity conserved through sorting, determinism across runs and
+thread counts."""
+
+import numpy as np
+import pytest
+
+import riada
+from riada import PhysicsParams, Simulation
+
+
+def cloud_sim(dim, seed=0, n_side=8, density_filter="none", kernel="wendland_c2"):
+    """A jittered block of fluid with random velocities, no walls, no gravity."""
+    dp = 0.02
+    rng = np.random.default_rng(seed)
+    pos = riada.geometry.fill_box([0.0] * dim, [n_side * dp] * dim, dp)
+    pos += rng.uniform(-0.2, 0.2, pos.shape) * dp
+    vel = rng.normal(0.0, 0.5, pos.shape)
+    rho = 1000.0 * (1 + rng.uniform(-0.01, 0.01, len(pos)))
+    params = PhysicsParams(dp=dp, cs_min=10.0, gravity=(0.0,) * dim, alpha=0.1, density_filter=density_filter,
+                           kernel=kernel)
+    empty = np.zeros((0, dim))
+    return Simulation(pos, empty, empty, params, fluid_vel=vel, fluid_rho=rho)
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+@pytest.mark.parametrize("kernel", ["wendland_c2", "cubic_spline"])
+def test_internal_forces_conserve_momentum(dim, kernel):
+    sim = cloud_sim(dim, kernel=kernel)
+    sim._solver.evaluate_rates()
+    acc = sim.fields["acceleration"].astype(np.float64)
+    total = acc.sum(axis=0) * sim.mass
+    scale = np.abs(acc).sum(axis=0) * sim.mass
+    assert np.all(np.abs(total) <= 1e-5 * scale), (total, scale)
+
+
+def test_momentum_conserved_over_steps():
+    sim = cloud_sim(3)
+    f = sim.fields
+    p0 = f["velocity"].astype(np.float64).sum(axis=0) * sim.mass
+    sim.step(20)
+    p1 = sim.fields["velocity"].astype(np.float64).sum(axis=0) * sim.mass
+    scale = np.abs(sim.fields["velocity"]).sum() * sim.mass
+    assert np.all(np.abs(p1 - p0) < 1e-5 * scale)
+
+
+def test_mass_and_identity_conserved_through_sorting():
+    sim = riada.setups.lobovsky_dam_break(H=0.3, dp=0.04, dim=3)
+    n = sim.n_fluid
+    sim.step(60)
+    ids = np.sort(sim.fields["id"])
+    assert np.array_equal(ids, np.arange(n)), "the cell sort lost or duplicated a particle"
+    d = sim.diagnostics
+    assert d.n_fluid == n and d.n_out == 0
+    assert sim.mass * n == pytest.approx(1000.0 * 0.04**3 * n, rel=1e-12)
+
+
+def run_positions(threads):
+    sim = riada.setups.lobovsky_dam_break(H=0.3, dp=0.04, dim=3, threads=threads)
+    sim.advance(0.15)
+    return sim.fields_by_id()["position"], sim.diagnostics.steps
+
+
+def test_deterministic_across_runs_and_thread_counts():
+    a, na = run_positions(2)
+    b, nb = run_positions(2)
+    c, nc = run_positions(1)
+    assert na == nb == nc
+    assert np.array_equal(a, b), "two runs with the same thread count differ"
+    assert np.array_equal(a, c), "1 and 2 threads differ"
