@@ -179,7 +179,7 @@ nb::ndarray<nb::numpy, Index> neighbor_pairs(InReal2 pos_in, std::vector<double>
   std::vector<Index> out;
   for (Index a = 0; a < start[g.ncells]; ++a) {
     const auto ra = riada::particles::load<Dim>(pos.data(), n, a);
-    int c[Dim];
+    int c[Dim] = {};
     g.coords(ra, c);
     nbr::for_each_neighbor_run(g, start.data(), c, [&](Index b0, Index b1) {
       for (Index b = b0; b < b1; ++b) {

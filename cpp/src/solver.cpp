@@ -371,7 +371,7 @@ std::int64_t Solver<Dim, Kernel>::count_pairs() {
       n_active_, std::int64_t(0),
       [&](std::int64_t a) {
         const Vec<Dim> ra = particles::load<Dim>(pos, n, static_cast<Index>(a));
-        int c[Dim];
+        int c[Dim] = {};
         g.coords(ra, c);
         std::int64_t cnt = 0;
         neighbors::for_each_neighbor_run(g, cs, c, [&](Index b0, Index b1) {

@@ -1,7 +1,6 @@
 // OpenMP CPU backend: execution and memory primitives, no physics.
-// Reductions and the counting sort are deterministic for a given thread count
-// (fixed static partition, partials combined in thread order), so that a run is
-// reproducible bit for bit on the same machine and thread count.
+// Reductions and the counting sort are deterministic and independent of the
+// thread count, so a run is reproducible bit for bit on any number of threads.
 #pragma once
 
 #include <algorithm>
@@ -62,25 +61,22 @@ void parallel_for_dynamic(std::int64_t n, F&& f) {
   for (std::int64_t i = 0; i < n; ++i) f(i);
 }
 
-// Deterministic reduction: T acc = init; acc = combine(acc, map(i)) per block, then
-// blocks combined in order.
+// Deterministic reduction: [0, n) is cut into fixed blocks of kReduceBlock indices
+// (independent of the thread count), each block folded in index order, and the
+// block results combined in block order. The result is bit-identical for any
+// number of threads.
+constexpr std::int64_t kReduceBlock = 4096;
+
 template <class T, class Map, class Combine>
 T reduce(std::int64_t n, T init, Map&& map, Combine&& combine) {
-  const int nt = max_threads();
-  std::vector<T> partial(nt, init);
-#pragma omp parallel num_threads(nt)
-  {
-#if defined(_OPENMP)
-    const int t = omp_get_thread_num();
-    const int parts = omp_get_num_threads();
-#else
-    const int t = 0, parts = 1;
-#endif
-    std::int64_t b, e;
-    block_range(n, parts, t, b, e);
+  const std::int64_t nblocks = (n + kReduceBlock - 1) / kReduceBlock;
+  std::vector<T> partial(static_cast<std::size_t>(nblocks), init);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t k = 0; k < nblocks; ++k) {
+    const std::int64_t e = std::min(n, (k + 1) * kReduceBlock);
     T acc = init;
-    for (std::int64_t i = b; i < e; ++i) acc = combine(acc, map(i));
-    partial[t] = acc;
+    for (std::int64_t i = k * kReduceBlock; i < e; ++i) acc = combine(acc, map(i));
+    partial[static_cast<std::size_t>(k)] = acc;
   }
   T acc = init;
   for (const T& p : partial) acc = combine(acc, p);

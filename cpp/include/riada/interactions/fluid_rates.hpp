@@ -46,7 +46,7 @@ struct FluidRates {
     const Real alpha_a = fluid.alpha ? fluid.alpha[a] : alpha;
     const Real supp2 = kernel.support() * kernel.support();
 
-    int c[Dim];
+    int c[Dim] = {};
     grid.coords(ra, c);
 
     Real cont = Real(0), diff = Real(0);
