@@ -240,6 +240,7 @@ NB_MODULE(_core, m) {
       .def_rw("delta", &P::delta)
       .def_rw("C_cv", &P::C_cv)
       .def_rw("C_f", &P::C_f)
+      .def_rw("C_lj", &P::C_lj)
       .def_rw("dt_min", &P::dt_min)
       .def_rw("cell_factor", &P::cell_factor)
       .def_rw("damping", &P::damping)
@@ -284,7 +285,11 @@ NB_MODULE(_core, m) {
     return double(riada::physics::Monaghan1994::make(Real(h), Real(beta), Real(0.01)).pi_ab(Real(vr), Real(r2), Real(alpha),
                                                                                     Real(cbar), Real(rhobar)));
   });
-  t.def("time_step", &riada::integrators::time_step, "h"_a, "cs"_a, "alpha_max"_a, "max_acc"_a, "C_cv"_a, "C_f"_a);
+  t.def("time_step", &riada::integrators::time_step, "h"_a, "cs"_a, "alpha_max"_a, "max_acc"_a, "C_cv"_a, "C_f"_a,
+        "max_wall_k"_a = 0.0, "C_lj"_a = 1.0e30);
+  t.def("lj_stiffness", [](double r, double D, double r0, int p1, int p2) {
+    return double(riada::physics::LennardJones::make(Real(D), Real(r0), p1, p2).stiffness(Real(r * r)));
+  });
   t.def("neighbor_pairs_2d", &neighbor_pairs<2>, "pos"_a, "lo"_a, "hi"_a, "cell"_a, "radius"_a);
   t.def("neighbor_pairs_3d", &neighbor_pairs<3>, "pos"_a, "lo"_a, "hi"_a, "cell"_a, "radius"_a);
 }

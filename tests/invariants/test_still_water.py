@@ -2,10 +2,9 @@
 the pressure is hydrostatic (bottom pressure within 5 % of rho0 g H) and the fluid
 is at rest (max |v| under 2 % of sqrt(g H)), with the density filter on and off.
 
-The test runs with alpha = 0.02. With the paper's alpha = 0.01 and XSPH eps = 0.5 a
-residual noise grows after settling and max |v| reaches 3-5 % of sqrt(g H) within
-1.5 s (docs/theory/walls.md has the numbers); alpha = 0.02, or XSPH off, keeps it
-near 1 %."""
+The test runs with alpha = 0.02. With the paper's alpha = 0.01 the clip case stays
+under 1 % but without a filter max |v| reaches 1.5-3 % of sqrt(g H) in the first
+second (docs/theory/walls.md has the numbers)."""
 
 import numpy as np
 import pytest
@@ -28,16 +27,8 @@ def bottom_pressure(sim):
     return a, b
 
 
-CLIP_KICKS = pytest.mark.xfail(
-    strict=True,
-    reason="known: the paper's mean +- 2 sigma clip cuts the densest few particles of the bottom layer each "
-    "step (2-4 of 980) and the kicks reach max|v| = 0.09 sqrt(gH) (measured 0.013-0.095 over 1 s); "
-    "the bottom pressure is within 1 % (docs/theory/density_filter.md)",
-)
-
-
 @pytest.mark.slow
-@pytest.mark.parametrize("density_filter", [pytest.param("sigma_clip", marks=CLIP_KICKS), "none"])
+@pytest.mark.parametrize("density_filter", ["sigma_clip", "none"])
 def test_still_water_3d_stays_still(density_filter):
     sim = riada.setups.still_water(length=0.3, width=0.15, depth=0.2, dp=0.02, dim=3, density_filter=density_filter,
                                    alpha=0.02)

@@ -39,9 +39,22 @@ def test_monaghan_viscosity():
     assert pi > 0
 
 
+def test_lennard_jones_stiffness_matches_finite_differences():
+    D, r0 = 5.0, 0.0199
+    for r in (0.6 * r0, 0.8 * r0, 0.95 * r0):
+        e = 1e-6
+        force = lambda x: T.lj_factor(x, D, r0, 4, 2) * x  # |f| = factor * r
+        fd = -(force(r + e) - force(r - e)) / (2 * e)
+        assert math.isclose(T.lj_stiffness(r, D, r0, 4, 2), fd, rel_tol=2e-3)
+    assert T.lj_stiffness(1.01 * r0, D, r0, 4, 2) == 0.0
+
+
 def test_time_step_eqs_7_to_9():
     h, cs, a = 0.026, 7.0, 9.81
     dt = T.time_step(h, cs, 0.01, a, 1.5, 0.3)
     assert math.isclose(dt, min(1.5 * h / (cs * (1 + 0.6 * 0.01)), 0.3 * math.sqrt(h / a)), rel_tol=1e-12)
     assert math.isclose(T.time_step(h, cs, 0.01, 1e5, 1.5, 0.3), 0.3 * math.sqrt(h / 1e5), rel_tol=1e-12)
     assert math.isclose(T.time_step(h, cs, 0.01, 0.0, 1.5, 0.3), 1.5 * h / (cs * 1.006), rel_tol=1e-12)
+    # riada's wall-spring limit: C_lj / sqrt(k)
+    assert math.isclose(T.time_step(h, cs, 0.01, a, 1.5, 0.3, 1e6, 1.0), 1e-3, rel_tol=1e-12)
+    assert T.time_step(h, cs, 0.01, a, 1.5, 0.3, 0.0, 1.0) == dt

@@ -3,6 +3,9 @@
 //   dt_cv = h / (cs + 0.6 alpha_max cs)
 //   dt_f  = min_a sqrt(h / |dv_a/dt|)
 //   dt    = min(C_cv dt_cv, C_f dt_f)
+// riada adds, where the paper is silent, the limit of the stiffest wall spring:
+//   dt_lj = 1 / sqrt(max_a k_a),  k_a = sum_walls of the Lennard-Jones radial stiffness
+//   dt    = min(C_cv dt_cv, C_f dt_f, C_lj dt_lj)
 #pragma once
 
 #include "riada/config.hpp"
@@ -20,10 +23,15 @@ RIADA_HD double dt_f(double h, double max_acc) {
   return max_acc > 0.0 ? sqrt(h / max_acc) : 1.0e30;  // no force: no force limit
 }
 
-RIADA_HD double time_step(double h, double cs, double alpha_max, double max_acc, double C_cv, double C_f) {
+RIADA_HD double dt_lj(double max_wall_k) { return max_wall_k > 0.0 ? 1.0 / sqrt(max_wall_k) : 1.0e30; }
+
+RIADA_HD double time_step(double h, double cs, double alpha_max, double max_acc, double C_cv, double C_f,
+                          double max_wall_k = 0.0, double C_lj = 1.0e30) {
   const double a = C_cv * dt_cv(h, cs, alpha_max);
   const double b = C_f * dt_f(h, max_acc);
-  return a < b ? a : b;
+  const double c = C_lj * dt_lj(max_wall_k);
+  const double ab = a < b ? a : b;
+  return ab < c ? ab : c;
 }
 
 }  // namespace riada::integrators

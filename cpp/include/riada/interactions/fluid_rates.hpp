@@ -76,11 +76,13 @@ struct FluidRates {
 
     Real best = supp2;
     Index nearest = wall.n;
+    Real wall_k = Real(0);
     neighbors::for_each_neighbor_run(grid, bcell_start, c, [&](Index b0, Index b1) {
       for (Index b = b0; b < b1; ++b) {
         const Vec<Dim> rab = ra - wall.r(b);
         const Real r2 = norm2(rab);
         acc += rab * lj.factor(r2);
+        wall_k += lj.stiffness(r2);
         if (r2 < best) {
           best = r2;
           nearest = b;
@@ -95,6 +97,7 @@ struct FluidRates {
     particles::store<Dim>(out.drdt, out.n, a, va + xs);
     out.drho[a] = cont + diff;
     if (out.dudt) out.dudt[a] = P_a * cont;
+    if (out.wall_k) out.wall_k[a] = wall_k;
   }
 };
 

@@ -27,6 +27,14 @@ struct LennardJones {
     const Real q = r0 / sqrt(r2);
     return D * (ipow(q, p1) - ipow(q, p2)) / r2;
   }
+  // Radial stiffness k = -d|f|/dr = D ((p1+1) q^p1 - (p2+1) q^p2) / r^2 (1/s^2): a
+  // particle held by the wall oscillates at omega = sqrt(k), which bounds an explicit
+  // time step (integrators/time_step.hpp, docs/theory/time_step.md).
+  RIADA_HD Real stiffness(Real r2) const {
+    if (r2 >= r02 || r2 <= Real(0)) return Real(0);
+    const Real q = r0 / sqrt(r2);
+    return D * (Real(p1 + 1) * ipow(q, p1) - Real(p2 + 1) * ipow(q, p2)) / r2;
+  }
 };
 
 }  // namespace riada::physics
