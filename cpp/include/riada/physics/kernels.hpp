@@ -11,18 +11,25 @@ namespace riada::physics {
 
 constexpr Real kPi = Real(3.14159265358979323846);
 
+// Shared part of every kernel: h, 1/h and sigma = c_Dim / h^Dim for the normalisation
+// constant c_Dim of the dimension.
+template <int Dim>
+struct KernelScale {
+  Real h, inv_h, sigma;
+  RIADA_HD static KernelScale make(Real h_, Real c2, Real c3) {
+    const Real ih = Real(1) / h_;
+    return KernelScale{h_, ih, (Dim == 2) ? c2 * ih * ih : c3 * ih * ih * ih};
+  }
+};
+
 template <int Dim>
 struct WendlandC2 {
   static constexpr const char* name = "wendland_c2";
   Real h, inv_h, sigma;  // sigma: normalisation / h^Dim
 
   RIADA_HD static WendlandC2 make(Real h_) {
-    WendlandC2 k;
-    k.h = h_;
-    k.inv_h = Real(1) / h_;
-    const Real c = (Dim == 2) ? Real(7) / (Real(4) * kPi) : Real(21) / (Real(16) * kPi);
-    k.sigma = (Dim == 2) ? c * k.inv_h * k.inv_h : c * k.inv_h * k.inv_h * k.inv_h;
-    return k;
+    const auto s = KernelScale<Dim>::make(h_, Real(7) / (Real(4) * kPi), Real(21) / (Real(16) * kPi));
+    return WendlandC2{s.h, s.inv_h, s.sigma};
   }
   RIADA_HD Real support() const { return Real(2) * h; }
   RIADA_HD Real w(Real r) const {
@@ -47,12 +54,8 @@ struct CubicSpline {
   Real h, inv_h, sigma;
 
   RIADA_HD static CubicSpline make(Real h_) {
-    CubicSpline k;
-    k.h = h_;
-    k.inv_h = Real(1) / h_;
-    const Real c = (Dim == 2) ? Real(10) / (Real(7) * kPi) : Real(1) / kPi;
-    k.sigma = (Dim == 2) ? c * k.inv_h * k.inv_h : c * k.inv_h * k.inv_h * k.inv_h;
-    return k;
+    const auto s = KernelScale<Dim>::make(h_, Real(10) / (Real(7) * kPi), Real(1) / kPi);
+    return CubicSpline{s.h, s.inv_h, s.sigma};
   }
   RIADA_HD Real support() const { return Real(2) * h; }
   RIADA_HD Real w(Real r) const {
