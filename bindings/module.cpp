@@ -105,6 +105,8 @@ void bind_solver(nb::module_& m, const char* name) {
       .def_prop_ro("n_active", &S::n_active)
       .def_prop_ro("time", &S::time)
       .def("set_time", &S::set_time, "t"_a)
+      .def_prop_ro("steps", &S::steps)
+      .def("set_steps", &S::set_steps, "n"_a)
       .def_prop_ro("bytes_allocated", &S::bytes_allocated)
       .def_prop_ro("grid_shape", [](S& s) {
         std::vector<int> v(s.grid().n, s.grid().n + Dim);

@@ -161,7 +161,7 @@ class Simulation:
         """Let a fluid at rest find its equilibrium against the walls, then start the
         clock: run `duration` seconds with dynamic relaxation (dv/dt -= damping * v,
         which damps every mode at the same rate, unlike a larger viscosity), then zero
-        the velocities and the time. Lennard-Jones walls give the fluid no kernel
+        the velocities, the clock and the step count. Lennard-Jones walls give the fluid no kernel
         support, so the layers next to a wall sink a little into the wall potential
         before the fluid is in equilibrium (docs/theory/walls.md)."""
         saved = self.params.damping
@@ -172,6 +172,7 @@ class Simulation:
             self.update_params(damping=saved)
         self._solver.vel()[:] = 0.0
         self._solver.set_time(0.0)
+        self._solver.set_steps(0)
         self._solver.sync()
         self._diag = self._read_diagnostics()
         return self._diag
@@ -220,6 +221,31 @@ class Simulation:
         f = self.fields
         order = np.argsort(f["id"])
         return {k: np.array(v[order]) for k, v in f.items() if k != "id"}
+
+    def get_state(self) -> dict[str, np.ndarray | float | int]:
+        """The evolving state, in original particle order (copies): enough to continue
+        the run bit for bit with `set_state` on a simulation built the same way."""
+        s = self._solver
+        order = np.argsort(s.id())
+        return {"t": s.time, "steps": s.steps, "position": np.array(s.pos()[:, order].T),
+                "velocity": np.array(s.vel()[:, order].T), "density": np.array(s.rho()[order])}
+
+    def set_state(self, state: dict) -> Diagnostics:
+        """Put back a state from `get_state` (same particles, same parameters)."""
+        s = self._solver
+        n, dim = self.n_fluid, self.dim
+        for key, shape in (("position", (n, dim)), ("velocity", (n, dim)), ("density", (n,))):
+            if np.shape(state[key]) != shape:
+                raise ValueError(f"set_state: {key} has shape {np.shape(state[key])}, expected {shape}")
+        ids = s.id()
+        s.pos()[:] = np.asarray(state["position"]).T[:, ids]
+        s.vel()[:] = np.asarray(state["velocity"]).T[:, ids]
+        s.rho()[:] = np.asarray(state["density"])[ids]
+        s.set_time(float(state["t"]))
+        s.set_steps(int(state["steps"]))
+        s.sync()
+        self._diag = self._read_diagnostics()
+        return self._diag
 
     @property
     def walls(self) -> tuple[np.ndarray, np.ndarray]:

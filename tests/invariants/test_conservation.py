@@ -68,3 +68,22 @@ def test_deterministic_across_runs_and_thread_counts():
     assert na == nb == nc
     assert np.array_equal(a, b), "two runs with the same thread count differ"
     assert np.array_equal(a, c), "1 and 2 threads differ"
+
+
+def test_state_round_trip_continues_bit_for_bit():
+    """A run stopped, saved and put back into a fresh simulation ends exactly where an
+    uninterrupted run ends (the basis of checkpoint/resume)."""
+    a = riada.setups.lobovsky_dam_break(H=0.3, dp=0.04, dim=3)
+    a.advance(0.1)
+    state = a.get_state()
+    a.advance(0.2)
+    b = riada.setups.lobovsky_dam_break(H=0.3, dp=0.04, dim=3)
+    b.set_state(state)
+    assert b.time == pytest.approx(0.1) and b.diagnostics.steps == state["steps"]
+    b.advance(0.2)
+    fa, fb = a.get_state(), b.get_state()
+    assert fa["steps"] == fb["steps"]
+    for k in ("position", "velocity", "density"):
+        assert np.array_equal(fa[k], fb[k]), k
+    with pytest.raises(ValueError, match="position has shape"):
+        b.set_state({**state, "position": state["position"][:-1]})

@@ -100,6 +100,8 @@ class Solver {
   const neighbors::CellGrid<Dim>& grid() const { return grid_; }
   double time() const { return t_; }
   void set_time(double t) { t_ = t; }
+  std::int64_t steps() const { return steps_; }
+  void set_steps(std::int64_t n) { steps_ = n; }
 
  private:
   void sort_fluid();
