@@ -243,6 +243,7 @@ NB_MODULE(_core, m) {
       .def_rw("C_cv", &P::C_cv)
       .def_rw("C_f", &P::C_f)
       .def_rw("C_lj", &P::C_lj)
+      .def_rw("C_ac", &P::C_ac)
       .def_rw("dt_min", &P::dt_min)
       .def_rw("cell_factor", &P::cell_factor)
       .def_rw("damping", &P::damping)
@@ -288,7 +289,7 @@ NB_MODULE(_core, m) {
                                                                                     Real(cbar), Real(rhobar)));
   });
   t.def("time_step", &riada::integrators::time_step, "h"_a, "cs"_a, "alpha_max"_a, "max_acc"_a, "C_cv"_a, "C_f"_a,
-        "max_wall_k"_a = 0.0, "C_lj"_a = 1.0e30);
+        "max_local_rate2"_a = 0.0);
   t.def("lj_stiffness", [](double r, double D, double r0, int p1, int p2) {
     return double(riada::physics::LennardJones::make(Real(D), Real(r0), p1, p2).stiffness(Real(r * r)));
   });

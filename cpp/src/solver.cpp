@@ -77,7 +77,7 @@ Solver<Dim, Kernel>::Solver(const SolverParams& p, std::vector<Real> fluid_pos, 
   dvdt_.resize(vel_.size());
   drho_.resize(n_);
   prho2_.resize(n_);
-  wall_k_.resize(n_);
+  omega2_.resize(n_);
   if (p.compute_dudt) dudt_.resize(n_);
   key_.resize(n_);
   perm_.resize(n_);
@@ -140,7 +140,7 @@ void Solver<Dim, Kernel>::set_params(const SolverParams& p) {
     require(p.domain_lo[d] == p_.domain_lo[d] && p.domain_hi[d] == p_.domain_hi[d],
             "set_params: the domain box is fixed for the life of a solver");
   require(p.cs_min > 0 && p.C_cv > 0 && p.C_f > 0, "cs_min, C_cv and C_f must be positive");
-  require(p.C_lj >= 0, "C_lj must be >= 0");
+  require(p.C_lj >= 0 && p.C_ac >= 0, "C_lj and C_ac must be >= 0");
   require(p.damping >= 0, "damping must be >= 0");
   require(p.lj_r0 > 0 && p.lj_r0 <= 2 * p.h, "lj_r0 must lie in (0, 2h]");
   p_ = p;
@@ -193,12 +193,14 @@ void Solver<Dim, Kernel>::gather_rates(bool wall_check) {
   f.wall = particles::BoundaryView<Dim>{wpos_.data(), wnrm_.data(), nb_};
   f.out = particles::RatesView<Dim>{drdt_.data(), dvdt_.data(), drho_.data(),
                                     dudt_.empty() ? nullptr : dudt_.data(),
-                                    wall_check && p_.C_lj > 0 ? wall_k_.data() : nullptr, n_};
+                                    wall_check && (p_.C_lj > 0 || p_.C_ac > 0) ? omega2_.data() : nullptr, n_};
   for (int d = 0; d < Dim; ++d) f.gravity[d] = Real(p_.gravity[d]);
   f.mass = Real(mass_);
   f.cs = Real(cs_);
   f.alpha = Real(p_.alpha);
   f.damping = Real(p_.damping);
+  f.inv_C_lj2 = p_.C_lj > 0 ? Real(1.0 / (p_.C_lj * p_.C_lj)) : Real(0);
+  f.inv_C_ac2 = p_.C_ac > 0 ? Real(1.0 / (p_.C_ac * p_.C_ac)) : Real(0);
   f.behind = wall_check ? behind_.data() : nullptr;
   be::parallel_for_dynamic(n_active_, [&](std::int64_t a) { f(static_cast<Index>(a)); });
   // inactive (out-of-box) particles are frozen: zero rates
@@ -298,15 +300,14 @@ Status Solver<Dim, Kernel>::step_once(double dt_cap) {
       // behind-wall flags of u^n -> ids that ever crossed
       for (Index i = 0; i < n_active_; ++i)
         if (behind_[i]) crossed_ever_[id_[i]] = 1;
-      double max_k = 0.0;
-      if (p_.C_lj > 0) {
-        const Real* k = wall_k_.data();
-        max_k = be::reduce(
-            n_active_, 0.0, [&](std::int64_t i) { return double(k[i]); },
+      double max_s = 0.0;
+      if (p_.C_lj > 0 || p_.C_ac > 0) {
+        const Real* w2 = omega2_.data();
+        max_s = be::reduce(
+            n_active_, 0.0, [&](std::int64_t i) { return double(w2[i]); },
             [](double x, double y) { return x > y ? x : y; });
       }
-      dt = integrators::time_step(p_.h, cs_, p_.alpha, std::sqrt(max_a2), p_.C_cv, p_.C_f, max_k,
-                                  p_.C_lj > 0 ? p_.C_lj : 1.0e30);
+      dt = integrators::time_step(p_.h, cs_, p_.alpha, std::sqrt(max_a2), p_.C_cv, p_.C_f, max_s);
       if (!(dt >= p_.dt_min)) {
         std::ostringstream s;
         s << "time step collapsed to " << dt << " s (floor dt_min = " << p_.dt_min << " s) at t = " << t_
@@ -410,7 +411,7 @@ template <int Dim, class Kernel>
 std::size_t Solver<Dim, Kernel>::bytes_allocated() const {
   auto b = [](const auto& v) { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
   return b(pos_) + b(vel_) + b(rho_) + b(pos0_) + b(vel0_) + b(rho0_) + b(drdt_) + b(dvdt_) + b(drho_) +
-         b(dudt_) + b(prho2_) + b(wall_k_) + b(id_) + b(key_) + b(perm_) + b(slot_) + b(cell_start_) + b(scratch_) +
+         b(dudt_) + b(prho2_) + b(omega2_) + b(id_) + b(key_) + b(perm_) + b(slot_) + b(cell_start_) + b(scratch_) +
          b(iscratch_) + b(behind_) + b(crossed_ever_) + b(wpos_) + b(wnrm_) + b(bcell_start_);
 }
 

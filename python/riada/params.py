@@ -49,6 +49,11 @@ class PhysicsParams(BaseModel):
         description="time step: coefficient of the wall-spring limit C_lj / sqrt(max Lennard-Jones stiffness), "
         "riada's addition (docs/theory/time_step.md); 0 = off, as in the paper",
     )
+    C_ac: float = Field(
+        1.0, ge=0,
+        description="time step: coefficient of the local acoustic limit C_ac / (cs |sum_b m grad W_ab| / rho_a), "
+        "riada's addition against clumped or surface particles (docs/theory/time_step.md); 0 = off, as in the paper",
+    )
     dt_min: float = Field(1e-7, gt=0, description="a time step below this stops the run (collapse)")
     cell_factor: float = Field(1.0, ge=1.0, description="neighbour cell size = cell_factor * 2h")
     damping: float = Field(0.0, ge=0, description="dynamic relaxation dv/dt -= damping * v (1/s); settling only")
@@ -87,7 +92,7 @@ class PhysicsParams(BaseModel):
         p.density_filter = getattr(_core.DensityFilter, self.density_filter)
         p.sigma_k, p.delta = self.sigma_k, self.delta
         p.C_cv, p.C_f, p.dt_min, p.cell_factor = self.C_cv, self.C_f, self.dt_min, self.cell_factor
-        p.C_lj = self.C_lj
+        p.C_lj, p.C_ac = self.C_lj, self.C_ac
         p.damping = self.damping
         p.domain_lo = list(map(float, domain_lo)) + [0.0] * (3 - dim)
         p.domain_hi = list(map(float, domain_hi)) + [1.0] * (3 - dim)

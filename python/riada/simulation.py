@@ -151,8 +151,7 @@ class Simulation:
         fixed = {"dp", "h_factor", "rho0", "gamma", "kernel", "cell_factor"} & changes.keys()
         if fixed:
             raise ValueError(f"cannot change {sorted(fixed)} of a running simulation")
-        params = self.params.model_copy(update=changes)
-        params = PhysicsParams.model_validate(params.model_dump())
+        params = PhysicsParams(**{**self.params.model_dump(), **changes})  # validates, rejects unknown keys
         self._solver.set_params(params.to_core(self.dim, *self.domain))
         self.params = params
         self._diag = self._read_diagnostics()

@@ -49,5 +49,9 @@ def test_cannot_change_fixed_params():
         sim.update_params(dp=0.01)
     sim.update_params(alpha=0.05)
     assert sim.params.alpha == 0.05
+    with pytest.raises(ValidationError, match="alphaa"):
+        sim.update_params(alphaa=0.05)
+    with pytest.raises(ValidationError, match="alpha"):
+        sim.update_params(alpha=-1.0)
     with pytest.raises(ValueError, match="lies before"):
         sim.advance(-1.0)

@@ -55,6 +55,6 @@ def test_time_step_eqs_7_to_9():
     assert math.isclose(dt, min(1.5 * h / (cs * (1 + 0.6 * 0.01)), 0.3 * math.sqrt(h / a)), rel_tol=1e-12)
     assert math.isclose(T.time_step(h, cs, 0.01, 1e5, 1.5, 0.3), 0.3 * math.sqrt(h / 1e5), rel_tol=1e-12)
     assert math.isclose(T.time_step(h, cs, 0.01, 0.0, 1.5, 0.3), 1.5 * h / (cs * 1.006), rel_tol=1e-12)
-    # riada's wall-spring limit: C_lj / sqrt(k)
-    assert math.isclose(T.time_step(h, cs, 0.01, a, 1.5, 0.3, 1e6, 1.0), 1e-3, rel_tol=1e-12)
-    assert T.time_step(h, cs, 0.01, a, 1.5, 0.3, 0.0, 1.0) == dt
+    # riada's local limit: 1 / sqrt(max_a s_a)
+    assert math.isclose(T.time_step(h, cs, 0.01, a, 1.5, 0.3, 1e6), 1e-3, rel_tol=1e-12)
+    assert T.time_step(h, cs, 0.01, a, 1.5, 0.3, 0.0) == dt

@@ -37,7 +37,8 @@ struct SolverParams {
   double delta = 0.1;          // delta-SPH coefficient
   double C_cv = 1.0;           // paper 1.5 is unstable (docs/theory/time_step.md)
   double C_f = 0.3;
-  double C_lj = 1.0;           // wall-spring limit dt <= C_lj / sqrt(k_max); 0 = off (paper)
+  double C_lj = 1.0;           // wall-spring limit dt <= C_lj / sqrt(k); 0 = off (paper)
+  double C_ac = 1.0;           // local acoustic limit dt <= C_ac / w_a; 0 = off (paper)
   double dt_min = 1.0e-7;      // a step below this is a collapse: stop
   double domain_lo[3] = {0.0, 0.0, 0.0};
   double domain_hi[3] = {1.0, 1.0, 1.0};
@@ -122,7 +123,7 @@ class Solver {
 
   // fluid, sorted by cell: current stage u, base u^n, rates L(u)
   std::vector<Real> pos_, vel_, rho_, pos0_, vel0_, rho0_;
-  std::vector<Real> drdt_, dvdt_, drho_, dudt_, prho2_, wall_k_;
+  std::vector<Real> drdt_, dvdt_, drho_, dudt_, prho2_, omega2_;
   std::vector<Index> id_, key_, perm_, slot_, cell_start_;
   std::vector<Real> scratch_;
   std::vector<Index> iscratch_;

@@ -5,6 +5,11 @@
 //               [- damping v_a: dynamic relaxation, used only to settle a fluid at rest]
 //   dr_a/dt   = v_a + eps sum_b (m / rhobar_ab) v_ba W_ab                (XSPH)
 //   du_a/dt   = P_a sum_b m v_ab . grad_a W_ab                           (eq. 17 hook)
+// and, for the time step (docs/theory/time_step.md), the squared local frequencies
+//   wall spring  k_a = sum_walls k_LJ(r)
+//   acoustic     w_a^2 = cs^2 |D_a|^2 / rho_a^2,  D_a = sum_b m grad_a W_ab
+// (D_a = d(drho_a/dt)/dv_a: zero inside a regular lattice, large at a free surface
+// or next to a clumped neighbour), each divided by its coefficient squared.
 // with P = p / rho^2. Writes only particle a (house rule 2).
 #pragma once
 
@@ -33,6 +38,7 @@ struct FluidRates {
   particles::RatesView<Dim> out;
   Vec<Dim> gravity;
   Real mass, cs, alpha, damping;
+  Real inv_C_lj2, inv_C_ac2;  // 1/C^2 of the wall-spring and acoustic limits (0: off)
   bool use_delta;
   // Wall-crossing check (optional): behind[a] = 1 when the nearest wall particle's
   // normal says a is on the solid side.
@@ -52,6 +58,7 @@ struct FluidRates {
     Real cont = Real(0), diff = Real(0);
     Vec<Dim> acc = Vec<Dim>::zero();
     Vec<Dim> xs = Vec<Dim>::zero();
+    Vec<Dim> D = Vec<Dim>::zero();
 
     neighbors::for_each_neighbor_run(grid, cell_start, c, [&](Index b0, Index b1) {
       for (Index b = b0; b < b1; ++b) {
@@ -65,6 +72,7 @@ struct FluidRates {
         const Real vr = dot(vab, rab);
         const Real rho_b = fluid.rho[b];
         cont += mass * F * vr;
+        D += rab * (mass * F);
         if (use_delta) diff += delta.term(rho_a, rho_b, r2 * F, r2, mass / rho_b);
         const Real rhobar = Real(0.5) * (rho_a + rho_b);
         const Real alpha_ab = fluid.alpha ? Real(0.5) * (alpha_a + fluid.alpha[b]) : alpha;
@@ -97,7 +105,11 @@ struct FluidRates {
     particles::store<Dim>(out.drdt, out.n, a, va + xs);
     out.drho[a] = cont + diff;
     if (out.dudt) out.dudt[a] = P_a * cont;
-    if (out.wall_k) out.wall_k[a] = wall_k;
+    if (out.omega2) {
+      const Real w_ac = cs * cs * norm2(D) / (rho_a * rho_a) * inv_C_ac2;
+      const Real w_lj = wall_k * inv_C_lj2;
+      out.omega2[a] = w_ac > w_lj ? w_ac : w_lj;
+    }
   }
 };
 

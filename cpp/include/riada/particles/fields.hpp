@@ -51,7 +51,7 @@ struct RatesView {
   Real* dvdt;   // acceleration
   Real* drho;   // density rate
   Real* dudt;   // compression work per unit mass (U_corr hook); nullptr: not wanted
-  Real* wall_k; // summed Lennard-Jones stiffness (1/s^2) for the time step; nullptr: not wanted
+  Real* omega2; // squared local frequency over its coefficient (1/s^2), bounds dt; nullptr: not wanted
   Index n;
 };
 
