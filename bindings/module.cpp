@@ -247,6 +247,7 @@ NB_MODULE(_core, m) {
       .def_rw("dt_min", &P::dt_min)
       .def_rw("cell_factor", &P::cell_factor)
       .def_rw("damping", &P::damping)
+      .def_rw("tensile_eps", &P::tensile_eps)
       .def_rw("compute_dudt", &P::compute_dudt)
       .def_prop_rw(
           "gravity", [](P& p) { return std::vector<double>(p.gravity, p.gravity + 3); },

@@ -199,6 +199,7 @@ void Solver<Dim, Kernel>::gather_rates(bool wall_check) {
   f.cs = Real(cs_);
   f.alpha = Real(p_.alpha);
   f.damping = Real(p_.damping);
+  f.tensile = physics::ArtificialPressureMonaghan2000{Real(p_.tensile_eps), Real(1) / f.kernel.w(Real(p_.dp))};
   f.inv_C_lj2 = p_.C_lj > 0 ? Real(1.0 / (p_.C_lj * p_.C_lj)) : Real(0);
   f.inv_C_ac2 = p_.C_ac > 0 ? Real(1.0 / (p_.C_ac * p_.C_ac)) : Real(0);
   f.behind = wall_check ? behind_.data() : nullptr;

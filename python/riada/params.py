@@ -56,6 +56,12 @@ class PhysicsParams(BaseModel):
     )
     dt_min: float = Field(1e-7, gt=0, description="a time step below this stops the run (collapse)")
     cell_factor: float = Field(1.0, ge=1.0, description="neighbour cell size = cell_factor * 2h")
+    tensile_eps: float = Field(
+        0.0, ge=0, le=1,
+        description="Monaghan (2000) artificial pressure against the tensile instability "
+        "(R = eps |p|/rho^2 where p < 0, times (W/W(dp))^4); 0 = off, as in the paper. "
+        "Experimental: see docs/theory/clumping.md before using it",
+    )
     damping: float = Field(0.0, ge=0, description="dynamic relaxation dv/dt -= damping * v (1/s); settling only")
 
     @model_validator(mode="after")
@@ -94,6 +100,7 @@ class PhysicsParams(BaseModel):
         p.C_cv, p.C_f, p.dt_min, p.cell_factor = self.C_cv, self.C_f, self.dt_min, self.cell_factor
         p.C_lj, p.C_ac = self.C_lj, self.C_ac
         p.damping = self.damping
+        p.tensile_eps = self.tensile_eps
         p.domain_lo = list(map(float, domain_lo)) + [0.0] * (3 - dim)
         p.domain_hi = list(map(float, domain_hi)) + [1.0] * (3 - dim)
         return p

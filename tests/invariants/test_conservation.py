@@ -9,7 +9,7 @@ import riada
 from riada import PhysicsParams, Simulation
 
 
-def cloud_sim(dim, seed=0, n_side=8, density_filter="none", kernel="wendland_c2"):
+def cloud_sim(dim, seed=0, n_side=8, density_filter="none", kernel="wendland_c2", tensile_eps=0.0):
     """A jittered block of fluid with random velocities, no walls, no gravity."""
     dp = 0.02
     rng = np.random.default_rng(seed)
@@ -18,15 +18,16 @@ def cloud_sim(dim, seed=0, n_side=8, density_filter="none", kernel="wendland_c2"
     vel = rng.normal(0.0, 0.5, pos.shape)
     rho = 1000.0 * (1 + rng.uniform(-0.01, 0.01, len(pos)))
     params = PhysicsParams(dp=dp, cs_min=10.0, gravity=(0.0,) * dim, alpha=0.1, density_filter=density_filter,
-                           kernel=kernel)
+                           kernel=kernel, tensile_eps=tensile_eps)
     empty = np.zeros((0, dim))
     return Simulation(pos, empty, empty, params, fluid_vel=vel, fluid_rho=rho)
 
 
 @pytest.mark.parametrize("dim", [2, 3])
 @pytest.mark.parametrize("kernel", ["wendland_c2", "cubic_spline"])
-def test_internal_forces_conserve_momentum(dim, kernel):
-    sim = cloud_sim(dim, kernel=kernel)
+@pytest.mark.parametrize("tensile_eps", [0.0, 0.2])
+def test_internal_forces_conserve_momentum(dim, kernel, tensile_eps):
+    sim = cloud_sim(dim, kernel=kernel, tensile_eps=tensile_eps)
     sim._solver.evaluate_rates()
     acc = sim.fields["acceleration"].astype(np.float64)
     total = acc.sum(axis=0) * sim.mass
@@ -87,3 +88,16 @@ def test_state_round_trip_continues_bit_for_bit():
         assert np.array_equal(fa[k], fb[k]), k
     with pytest.raises(ValueError, match="position has shape"):
         b.set_state({**state, "position": state["position"][:-1]})
+
+
+def test_artificial_pressure_acts_only_under_tension():
+    """Monaghan (2000) term: zero where every pressure is positive, present where some are negative."""
+    def acc(rho_scale, eps):
+        sim = cloud_sim(3, tensile_eps=eps)
+        f = sim.fields_by_id()
+        sim2 = Simulation(f["position"], np.zeros((0, 3)), np.zeros((0, 3)), sim.params,
+                          fluid_vel=f["velocity"], fluid_rho=f["density"] * rho_scale)
+        sim2._solver.evaluate_rates()
+        return sim2.fields_by_id()["acceleration"]
+    assert np.array_equal(acc(1.05, 0.0), acc(1.05, 0.2))      # all p > 0
+    assert not np.allclose(acc(1.0, 0.0), acc(1.0, 0.2))       # some p < 0

@@ -43,6 +43,7 @@ struct SolverParams {
   double domain_lo[3] = {0.0, 0.0, 0.0};
   double domain_hi[3] = {1.0, 1.0, 1.0};
   double cell_factor = 1.0;    // cell size = cell_factor * 2h (>= 1)
+  double tensile_eps = 0.0;    // Monaghan (2000) artificial pressure (0.2 typical); 0 = off (paper)
   double damping = 0.0;        // dv/dt -= damping * v (1/s): dynamic relaxation, settling only
   bool compute_dudt = false;   // U_corr hook (SPEC §3)
 };

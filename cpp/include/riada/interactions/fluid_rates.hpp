@@ -17,6 +17,7 @@
 #include "riada/neighbors/cell_grid.hpp"
 #include "riada/particles/fields.hpp"
 #include "riada/physics/density.hpp"
+#include "riada/physics/tensile.hpp"
 #include "riada/physics/viscosity.hpp"
 #include "riada/physics/walls.hpp"
 #include "riada/physics/xsph.hpp"
@@ -39,6 +40,7 @@ struct FluidRates {
   Vec<Dim> gravity;
   Real mass, cs, alpha, damping;
   Real inv_C_lj2, inv_C_ac2;  // 1/C^2 of the wall-spring and acoustic limits (0: off)
+  physics::ArtificialPressureMonaghan2000 tensile;
   bool use_delta;
   // Wall-crossing check (optional): behind[a] = 1 when the nearest wall particle's
   // normal says a is on the solid side.
@@ -77,7 +79,9 @@ struct FluidRates {
         const Real rhobar = Real(0.5) * (rho_a + rho_b);
         const Real alpha_ab = fluid.alpha ? Real(0.5) * (alpha_a + fluid.alpha[b]) : alpha;
         const Real pi = visc.pi_ab(vr, r2, alpha_ab, cs, rhobar);
-        acc -= rab * (mass * (P_a + fluid.prho2[b] + pi) * F);
+        const Real P_b = fluid.prho2[b];
+        const Real R = tensile.eps > Real(0) ? tensile.term(P_a, P_b, kernel.w(r)) : Real(0);
+        acc -= rab * (mass * (P_a + P_b + R + pi) * F);
         xs -= vab * xsph.weight(mass, rhobar, kernel.w(r));  // v_ba = -v_ab
       }
     });
