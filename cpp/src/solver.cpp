@@ -204,6 +204,9 @@ void Solver<Dim, Kernel>::gather_rates(bool wall_check) {
   f.inv_C_ac2 = p_.C_ac > 0 ? Real(1.0 / (p_.C_ac * p_.C_ac)) : Real(0);
   f.behind = wall_check ? behind_.data() : nullptr;
   be::parallel_for_dynamic(n_active_, [&](std::int64_t a) { f(static_cast<Index>(a)); });
+  if (wall_check)  // behind-wall flags of this state -> ids that ever crossed
+    for (Index i = 0; i < n_active_; ++i)
+      if (behind_[i]) crossed_ever_[id_[i]] = 1;
   // inactive (out-of-box) particles are frozen: zero rates
   for (Index i = n_active_; i < n_; ++i) {
     for (int d = 0; d < Dim; ++d) drdt_[d * n_ + i] = dvdt_[d * n_ + i] = Real(0);
@@ -298,9 +301,6 @@ Status Solver<Dim, Kernel>::step_once(double dt_cap) {
             return s;
           },
           [](double x, double y) { return x > y ? x : y; });
-      // behind-wall flags of u^n -> ids that ever crossed
-      for (Index i = 0; i < n_active_; ++i)
-        if (behind_[i]) crossed_ever_[id_[i]] = 1;
       double max_s = 0.0;
       if (p_.C_lj > 0 || p_.C_ac > 0) {
         const Real* w2 = omega2_.data();
@@ -420,8 +420,6 @@ template <int Dim, class Kernel>
 void Solver<Dim, Kernel>::refresh_diagnostics() {
   // rates and wall flags of the state being reported (one gather pass; no state change)
   evaluate_rates();
-  for (Index i = 0; i < n_active_; ++i)
-    if (behind_[i]) crossed_ever_[id_[i]] = 1;
   const Real *pos = pos_.data(), *vel = vel_.data(), *rho = rho_.data();
   const Index n = n_;
   const double m = mass_;

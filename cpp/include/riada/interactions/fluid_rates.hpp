@@ -80,9 +80,10 @@ struct FluidRates {
         const Real alpha_ab = fluid.alpha ? Real(0.5) * (alpha_a + fluid.alpha[b]) : alpha;
         const Real pi = visc.pi_ab(vr, r2, alpha_ab, cs, rhobar);
         const Real P_b = fluid.prho2[b];
-        const Real R = tensile.eps > Real(0) ? tensile.term(P_a, P_b, kernel.w(r)) : Real(0);
+        const Real w = kernel.w(r);
+        const Real R = tensile.eps > Real(0) ? tensile.term(P_a, P_b, w) : Real(0);
         acc -= rab * (mass * (P_a + P_b + R + pi) * F);
-        xs -= vab * xsph.weight(mass, rhobar, kernel.w(r));  // v_ba = -v_ab
+        xs -= vab * xsph.weight(mass, rhobar, w);  // v_ba = -v_ab
       }
     });
 
