@@ -16,6 +16,7 @@
 #include "riada/physics/density.hpp"
 #include "riada/physics/eos.hpp"
 #include "riada/physics/kernels.hpp"
+#include "riada/physics/shifting.hpp"
 #include "riada/physics/viscosity.hpp"
 #include "riada/physics/walls.hpp"
 #include "riada/solver.hpp"
@@ -246,6 +247,11 @@ NB_MODULE(_core, m) {
       .def_rw("cell_factor", &P::cell_factor)
       .def_rw("damping", &P::damping)
       .def_rw("tensile_eps", &P::tensile_eps)
+      .def_rw("shifting_A", &P::shifting_A)
+      .def_rw("shifting_R", &P::shifting_R)
+      .def_rw("shifting_fs", &P::shifting_fs)
+      .def_rw("shifting_isolated", &P::shifting_isolated)
+      .def_rw("shifting_max", &P::shifting_max)
       .def_rw("compute_dudt", &P::compute_dudt)
       .def_prop_rw(
           "gravity", [](P& p) { return std::vector<double>(p.gravity, p.gravity + 3); },
@@ -292,6 +298,21 @@ NB_MODULE(_core, m) {
   t.def("lj_stiffness", [](double r, double D, double r0, int p1, int p2) {
     return double(riada::physics::LennardJones::make(Real(D), Real(r0), p1, p2).stiffness(Real(r * r)));
   });
+  t.def("shifting_gradient",  // physics::ShiftingLind2012::used_gradient, 3D
+        [](std::vector<double> grad_c, std::vector<double> grad_plain, double div_r, std::vector<double> wall_n,
+           double fs, double isolated) {
+          if (grad_c.size() != 3 || grad_plain.size() != 3 || wall_n.size() != 3)
+            throw std::invalid_argument("shifting_gradient: 3-component vectors");
+          auto v = [](const std::vector<double>& x) {
+            riada::Vec<3> r;
+            for (int d = 0; d < 3; ++d) r[d] = Real(x[d]);
+            return r;
+          };
+          const riada::physics::ShiftingLind2012 s{Real(2), Real(0.2), Real(1), Real(fs), Real(isolated), Real(1)};
+          const riada::Vec<3> g = s.used_gradient(v(grad_c), v(grad_plain), Real(div_r), v(wall_n));
+          return std::vector<double>{g[0], g[1], g[2]};
+        },
+        "grad_c"_a, "grad_plain"_a, "div_r"_a, "wall_n"_a, "fs"_a = 2.75, "isolated"_a = 1.0);
   t.def("neighbor_pairs_2d", &neighbor_pairs<2>, "pos"_a, "lo"_a, "hi"_a, "cell"_a, "radius"_a);
   t.def("neighbor_pairs_3d", &neighbor_pairs<3>, "pos"_a, "lo"_a, "hi"_a, "cell"_a, "radius"_a);
 }

@@ -142,6 +142,7 @@ void Solver<Dim, Kernel>::set_params(const SolverParams& p) {
   require(p.cs_min > 0 && p.C_cv > 0 && p.C_f > 0, "cs_min, C_cv and C_f must be positive");
   require(p.C_lj >= 0 && p.C_ac >= 0, "C_lj and C_ac must be >= 0");
   require(p.damping >= 0, "damping must be >= 0");
+  require(p.shifting_A >= 0 && p.shifting_R >= 0 && p.shifting_max >= 0, "shifting_A, shifting_R and shifting_max must be >= 0");
   require(p.lj_r0 > 0 && p.lj_r0 <= 2 * p.h, "lj_r0 must lie in (0, 2h]");
   p_ = p;
   scan_state();
@@ -177,7 +178,7 @@ void Solver<Dim, Kernel>::compute_prho2() {
 }
 
 template <int Dim, class Kernel>
-void Solver<Dim, Kernel>::gather_rates(bool wall_check) {
+void Solver<Dim, Kernel>::gather_rates(bool wall_check, bool shift) {
   interactions::FluidRates<Dim, Kernel> f;
   const Real h = Real(p_.h);
   f.kernel = Kernel::make(h);
@@ -193,13 +194,17 @@ void Solver<Dim, Kernel>::gather_rates(bool wall_check) {
   f.wall = particles::BoundaryView<Dim>{wpos_.data(), wnrm_.data(), nb_};
   f.out = particles::RatesView<Dim>{drdt_.data(), dvdt_.data(), drho_.data(),
                                     dudt_.empty() ? nullptr : dudt_.data(),
-                                    wall_check && (p_.C_lj > 0 || p_.C_ac > 0) ? omega2_.data() : nullptr, n_};
+                                    wall_check && (p_.C_lj > 0 || p_.C_ac > 0) ? omega2_.data() : nullptr,
+                                    shift ? gradc_.data() : nullptr, n_};
   for (int d = 0; d < Dim; ++d) f.gravity[d] = Real(p_.gravity[d]);
   f.mass = Real(mass_);
   f.cs = Real(cs_);
   f.alpha = Real(p_.alpha);
   f.damping = Real(p_.damping);
   f.tensile = physics::ArtificialPressureMonaghan2000{Real(p_.tensile_eps), Real(1) / f.kernel.w(Real(p_.dp))};
+  if (shift && gradc_.empty()) gradc_.resize(pos_.size());  // allocated when shifting is first used
+  f.shifting = shifting();
+  f.shifting.inv_w_dp = f.tensile.inv_w_dp;
   f.inv_C_lj2 = p_.C_lj > 0 ? Real(1.0 / (p_.C_lj * p_.C_lj)) : Real(0);
   f.inv_C_ac2 = p_.C_ac > 0 ? Real(1.0 / (p_.C_ac * p_.C_ac)) : Real(0);
   f.behind = wall_check ? behind_.data() : nullptr;
@@ -231,6 +236,28 @@ void Solver<Dim, Kernel>::update_stage(int stage, double dt) {
       vel[k] = s.update(vel0[k], vel[k], dvdt[k], h);
     }
     rho[i] = s.update(rho0[i], rho[i], drho[i], h);
+  });
+}
+
+template <int Dim, class Kernel>
+physics::ShiftingLind2012 Solver<Dim, Kernel>::shifting() const {
+  return physics::ShiftingLind2012{Real(p_.shifting_A),  Real(p_.shifting_R),          Real(0),
+                                   Real(p_.shifting_fs), Real(p_.shifting_isolated), Real(p_.shifting_max * p_.dp)};
+}
+
+template <int Dim, class Kernel>
+void Solver<Dim, Kernel>::apply_shift(double dt) {
+  // after the last RK stage: grad C and div r are those of that stage's gather
+  const physics::ShiftingLind2012 sh = shifting();
+  const Real h = Real(p_.h), step = Real(dt);
+  const Index n = n_;
+  Real* pos = pos_.data();
+  const Real *vel = vel_.data(), *gc = gradc_.data();
+  be::parallel_for(n_active_, [&](std::int64_t i) {
+    const Vec<Dim> g = particles::load<Dim>(gc, n, static_cast<Index>(i));
+    const Real speed = sqrt(norm2(particles::load<Dim>(vel, n, static_cast<Index>(i))));
+    const Real s = sh.factor(sqrt(norm2(g)), h, speed, step);
+    for (int d = 0; d < Dim; ++d) pos[d * n + i] += s * g[d];
   });
 }
 
@@ -289,7 +316,8 @@ Status Solver<Dim, Kernel>::step_once(double dt_cap) {
   for (int stage = 0; stage < integrators::kTvdRk3Stages; ++stage) {
     if (stage > 0) sort_fluid();
     compute_prho2();
-    gather_rates(stage == 0);
+    const bool shift = p_.shifting_A > 0 && stage == integrators::kTvdRk3Stages - 1;
+    gather_rates(stage == 0, shift);
     if (stage == 0) {
       const Real* a = dvdt_.data();
       const Index n = n_;
@@ -319,6 +347,7 @@ Status Solver<Dim, Kernel>::step_once(double dt_cap) {
       if (dt > dt_cap) dt = dt_cap;
     }
     update_stage(stage, dt);
+    if (shift) apply_shift(dt);
   }
   density_filter();
   scan_state();
@@ -412,7 +441,7 @@ template <int Dim, class Kernel>
 std::size_t Solver<Dim, Kernel>::bytes_allocated() const {
   auto b = [](const auto& v) { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
   return b(pos_) + b(vel_) + b(rho_) + b(pos0_) + b(vel0_) + b(rho0_) + b(drdt_) + b(dvdt_) + b(drho_) +
-         b(dudt_) + b(prho2_) + b(omega2_) + b(id_) + b(key_) + b(perm_) + b(slot_) + b(cell_start_) + b(scratch_) +
+         b(dudt_) + b(prho2_) + b(omega2_) + b(gradc_) + b(id_) + b(key_) + b(perm_) + b(slot_) + b(cell_start_) + b(scratch_) +
          b(iscratch_) + b(behind_) + b(crossed_ever_) + b(wpos_) + b(wnrm_) + b(bcell_start_);
 }
 

@@ -62,6 +62,21 @@ class PhysicsParams(BaseModel):
         "(R = eps |p|/rho^2 where p < 0, times (W/W(dp))^4); 0 = off, as in the paper. "
         "Experimental: see docs/theory/clumping.md before using it",
     )
+    shifting_A: float = Field(
+        0.0, ge=0, le=10,
+        description="particle shifting (Lind et al. 2012, Skillen et al. 2013): dr = -A h |v| dt grad C once per "
+        "step, none at free surfaces; 0 = off, as in the paper (docs/theory/shifting.md)",
+    )
+    shifting_R: float = Field(0.2, ge=0, description="particle shifting: anti-clumping term R of grad C")
+    shifting_fs: float | None = Field(
+        None, gt=0,
+        description="particle shifting: div r below this marks a free surface (not shifted); default 2.75 in 3D, 1.5 in 2D",
+    )
+    shifting_isolated: float | None = Field(
+        None, gt=0,
+        description="particle shifting: div r below this marks a splash particle (not shifted); default 1.0 in 3D, 0.7 in 2D",
+    )
+    shifting_max: float = Field(0.1, ge=0, le=0.5, description="particle shifting: largest shift per step, in dp")
     damping: float = Field(0.0, ge=0, description="dynamic relaxation dv/dt -= damping * v (1/s); settling only")
 
     @model_validator(mode="after")
@@ -101,6 +116,9 @@ class PhysicsParams(BaseModel):
         p.C_lj, p.C_ac = self.C_lj, self.C_ac
         p.damping = self.damping
         p.tensile_eps = self.tensile_eps
+        p.shifting_A, p.shifting_R, p.shifting_max = self.shifting_A, self.shifting_R, self.shifting_max
+        p.shifting_fs = self.shifting_fs if self.shifting_fs is not None else (2.75 if dim == 3 else 1.5)
+        p.shifting_isolated = self.shifting_isolated if self.shifting_isolated is not None else (1.0 if dim == 3 else 0.7)
         p.domain_lo = list(map(float, domain_lo)) + [0.0] * (3 - dim)
         p.domain_hi = list(map(float, domain_hi)) + [1.0] * (3 - dim)
         return p

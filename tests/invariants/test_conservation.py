@@ -101,3 +101,43 @@ def test_artificial_pressure_acts_only_under_tension():
         return sim2.fields_by_id()["acceleration"]
     assert np.array_equal(acc(1.05, 0.0), acc(1.05, 0.2))      # all p > 0
     assert not np.allclose(acc(1.0, 0.0), acc(1.0, 0.2))       # some p < 0
+
+
+def moving_block(pos, A):
+    """A block moving uniformly at 1 m/s (no gravity, no walls), shifting coefficient A."""
+    dim = pos.shape[1]
+    params = PhysicsParams(dp=0.02, cs_min=10.0, gravity=(0.0,) * dim, density_filter="none", shifting_A=A)
+    empty = np.zeros((0, dim))
+    vel = np.tile([1.0] + [0.0] * (dim - 1), (len(pos), 1))
+    return Simulation(pos.copy(), empty, empty, params, fluid_vel=vel, threads=1)
+
+
+def test_shifting_separates_a_clumped_pair():
+    """One pair squeezed to 0.2 dp inside the block: shifting pushes it apart."""
+    dp = 0.02
+    pos = riada.geometry.fill_box([0.0] * 3, [10 * dp] * 3, dp)
+    a = int(np.argmin(np.linalg.norm(pos - pos.mean(axis=0), axis=1)))
+    b = int(np.argmin(np.linalg.norm(pos - (pos[a] + [dp, 0, 0]), axis=1)))
+    pos[b] = pos[a] + [0.2 * dp, 0, 0]
+    gaps = {}
+    for A in (0.0, 2.0):
+        sim = moving_block(pos, A)
+        sim.step(20)
+        p = sim.fields_by_id()["position"].astype(float)
+        gaps[A] = np.linalg.norm(p[a] - p[b]) / dp
+    assert gaps[2.0] > gaps[0.0] + 0.1, gaps
+
+
+def test_shifting_leaves_a_regular_lattice_alone():
+    """On a regular lattice grad C vanishes inside: the block's core (3 dp clear of its
+    surface) ends where it does without shifting."""
+    dp = 0.02
+    pos = riada.geometry.fill_box([0.0] * 3, [10 * dp] * 3, dp)
+    end = {}
+    for A in (0.0, 2.0):
+        sim = moving_block(pos, A)
+        sim.step(20)
+        end[A] = sim.fields_by_id()["position"].astype(float)
+    core = np.all((pos > 3 * dp) & (pos < 7 * dp), axis=1)
+    assert core.sum() > 0
+    assert np.abs(end[2.0][core] - end[0.0][core]).max() < 0.01 * dp

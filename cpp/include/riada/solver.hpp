@@ -10,6 +10,7 @@
 
 #include "riada/config.hpp"
 #include "riada/neighbors/cell_grid.hpp"
+#include "riada/physics/shifting.hpp"
 
 namespace riada {
 
@@ -44,6 +45,12 @@ struct SolverParams {
   double domain_hi[3] = {1.0, 1.0, 1.0};
   double cell_factor = 1.0;    // cell size = cell_factor * 2h (>= 1)
   double tensile_eps = 0.0;    // Monaghan (2000) artificial pressure (0.2 typical); 0 = off (paper)
+  // Particle shifting, Lind et al. (2012) / Skillen et al. (2013); A = 0: off (paper)
+  double shifting_A = 0.0;
+  double shifting_R = 0.2;
+  double shifting_fs = 2.75;       // div r below this is a free surface (3D 2.75, 2D 1.5)
+  double shifting_isolated = 1.0;  // div r below this is a splash, not shifted (3D 1.0, 2D 0.7)
+  double shifting_max = 0.1;       // |dr| <= shifting_max * dp per step
   double damping = 0.0;        // dv/dt -= damping * v (1/s): dynamic relaxation, settling only
   bool compute_dudt = false;   // U_corr hook (SPEC §3)
 };
@@ -108,7 +115,9 @@ class Solver {
  private:
   void sort_fluid();
   void compute_prho2();
-  void gather_rates(bool wall_check);
+  void gather_rates(bool wall_check, bool shift = false);
+  void apply_shift(double dt);
+  physics::ShiftingLind2012 shifting() const;
   void update_stage(int stage, double dt);
   void density_filter();
   void scan_state();           // max |v|, non-finite count, cs for the next step
@@ -124,7 +133,7 @@ class Solver {
 
   // fluid, sorted by cell: current stage u, base u^n, rates L(u)
   std::vector<Real> pos_, vel_, rho_, pos0_, vel0_, rho0_;
-  std::vector<Real> drdt_, dvdt_, drho_, dudt_, prho2_, omega2_;
+  std::vector<Real> drdt_, dvdt_, drho_, dudt_, prho2_, omega2_, gradc_;
   std::vector<Index> id_, key_, perm_, slot_, cell_start_;
   std::vector<Real> scratch_;
   std::vector<Index> iscratch_;

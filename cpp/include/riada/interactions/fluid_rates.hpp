@@ -9,7 +9,8 @@
 //   wall spring  k_a = sum_walls k_LJ(r)
 //   acoustic     w_a^2 = cs^2 |D_a|^2 / rho_a^2,  D_a = sum_b m grad_a W_ab
 // (D_a = d(drho_a/dt)/dv_a: zero inside a regular lattice, large at a free surface
-// or next to a clumped neighbour), each divided by its coefficient squared.
+// or next to a clumped neighbour), each divided by its coefficient squared;
+// and, when shifting is on, the grad C_a it uses (physics/shifting.hpp).
 // with P = p / rho^2. Writes only particle a (house rule 2).
 #pragma once
 
@@ -17,6 +18,7 @@
 #include "riada/neighbors/cell_grid.hpp"
 #include "riada/particles/fields.hpp"
 #include "riada/physics/density.hpp"
+#include "riada/physics/shifting.hpp"
 #include "riada/physics/tensile.hpp"
 #include "riada/physics/viscosity.hpp"
 #include "riada/physics/walls.hpp"
@@ -41,6 +43,7 @@ struct FluidRates {
   Real mass, cs, alpha, damping;
   Real inv_C_lj2, inv_C_ac2;  // 1/C^2 of the wall-spring and acoustic limits (0: off)
   physics::ArtificialPressureMonaghan2000 tensile;
+  physics::ShiftingLind2012 shifting;  // used when out.gradc
   bool use_delta;
   // Wall-crossing check (optional): behind[a] = 1 when the nearest wall particle's
   // normal says a is on the solid side.
@@ -61,6 +64,9 @@ struct FluidRates {
     Vec<Dim> acc = Vec<Dim>::zero();
     Vec<Dim> xs = Vec<Dim>::zero();
     Vec<Dim> D = Vec<Dim>::zero();
+    Vec<Dim> gradc = Vec<Dim>::zero();
+    Real divr = Real(0);
+    const bool want_shift = out.gradc != nullptr;
 
     neighbors::for_each_neighbor_run(grid, cell_start, c, [&](Index b0, Index b1) {
       for (Index b = b0; b < b1; ++b) {
@@ -84,6 +90,11 @@ struct FluidRates {
         const Real R = tensile.eps > Real(0) ? tensile.term(P_a, P_b, w) : Real(0);
         acc -= rab * (mass * (P_a + P_b + R + pi) * F);
         xs -= vab * xsph.weight(mass, rhobar, w);  // v_ba = -v_ab
+        if (want_shift) {
+          const Real V_b = mass / rho_b;
+          gradc += rab * (shifting.weight(V_b, w) * F);
+          divr -= V_b * F * r2;
+        }
       }
     });
 
@@ -110,6 +121,10 @@ struct FluidRates {
     particles::store<Dim>(out.drdt, out.n, a, va + xs);
     out.drho[a] = cont + diff;
     if (out.dudt) out.dudt[a] = P_a * cont;
+    if (want_shift) {
+      const Vec<Dim> wall_n = nearest < wall.n ? wall.nrm(nearest) : Vec<Dim>::zero();  // a wall within 2h
+      particles::store<Dim>(out.gradc, out.n, a, shifting.used_gradient(gradc, D, divr, wall_n));
+    }
     if (out.omega2) {
       const Real w_ac = cs * cs * norm2(D) / (rho_a * rho_a) * inv_C_ac2;
       const Real w_lj = wall_k * inv_C_lj2;

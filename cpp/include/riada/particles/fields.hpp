@@ -52,6 +52,7 @@ struct RatesView {
   Real* drho;   // density rate
   Real* dudt;   // compression work per unit mass (U_corr hook); nullptr: not wanted
   Real* omega2; // squared local frequency over its coefficient (1/s^2), bounds dt; nullptr: not wanted
+  Real* gradc;  // shifting: the grad C the shift uses (Dim blocks); nullptr: not wanted
   Index n;
 };
 
