@@ -122,6 +122,9 @@ void bind_solver(nb::module_& m, const char* name) {
         return nb::cast(view1(s, s.dudt()));
       })
       .def("id", [](S& s) { return Array1<Index>(s.id(), {static_cast<size_t>(s.n_fluid())}, nb::find(&s)); })
+      .def("crossed_ever", [](S& s) {
+        return Array1<std::uint8_t>(s.crossed_ever(), {static_cast<size_t>(s.n_fluid())}, nb::find(&s));
+      })
       .def("wall_pos", [](S& s) {
         return Array2<const Real>(s.wall_pos(), {static_cast<size_t>(Dim), static_cast<size_t>(s.n_boundary())},
                                   nb::find(&s));

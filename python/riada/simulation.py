@@ -124,6 +124,34 @@ class Simulation:
             _soa(np.asarray(wall_normal, dtype=float).reshape(-1, dim), dim, nb, "wall_normal"),
         )
         self._diag = self._read_diagnostics()
+        self.case = None  # set by from_case
+
+    @classmethod
+    def from_case(cls, case, threads: int | None = None) -> "Simulation":
+        """Build the particles of a `riada.case.Case` (see `riada.load_case`) and the
+        solver; `threads` overrides the case's run.threads."""
+        from .case import CaseError, build_particles
+
+        p = build_particles(case)
+        try:
+            sim = cls(p.fluid_pos, p.wall_pos, p.wall_normal, case.physics, fluid_vel=p.fluid_vel,
+                      fluid_rho=p.fluid_rho, domain=p.domain, threads=threads or case.run.threads)
+        except ValueError as e:
+            raise CaseError(f"case {case.name!r}: {e}") from None
+        sim.case = case
+        sim.built = p
+        return sim
+
+    def run(self, out, t_end: float | None = None, resume: bool = False, callback=None) -> dict:
+        """Run to `t_end` (default the case's run.t_end), writing the run folder `out`
+        (snapshots, time series, checkpoints: riada.run). `resume` continues from the
+        folder's last checkpoint. `callback(progress)` is called after every output
+        event. Returns the run.json contents; its "status" says how the run ended."""
+        if self.case is None:
+            raise ValueError("run() writes a case's outputs: build the simulation with Simulation.from_case")
+        from .run import Runner
+
+        return Runner(self, self.case, out).run(t_end, resume=resume, callback=callback)
 
     # ---- running ----
     def _check(self, status) -> Diagnostics:
@@ -227,7 +255,8 @@ class Simulation:
         s = self._solver
         order = np.argsort(s.id())
         return {"t": s.time, "steps": s.steps, "position": np.array(s.pos()[:, order].T),
-                "velocity": np.array(s.vel()[:, order].T), "density": np.array(s.rho()[order])}
+                "velocity": np.array(s.vel()[:, order].T), "density": np.array(s.rho()[order]),
+                "crossed_ever": np.array(s.crossed_ever())}
 
     def set_state(self, state: dict) -> Diagnostics:
         """Put back a state from `get_state` (same particles, same parameters)."""
@@ -240,6 +269,8 @@ class Simulation:
         s.pos()[:] = np.asarray(state["position"]).T[:, ids]
         s.vel()[:] = np.asarray(state["velocity"]).T[:, ids]
         s.rho()[:] = np.asarray(state["density"])[ids]
+        if "crossed_ever" in state:
+            s.crossed_ever()[:] = np.asarray(state["crossed_ever"], dtype=np.uint8)
         s.set_time(float(state["t"]))
         s.set_steps(int(state["steps"]))
         s.sync()

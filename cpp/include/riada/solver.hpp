@@ -98,6 +98,7 @@ class Solver {
   Real* vel() { return vel_.data(); }
   Real* rho() { return rho_.data(); }
   Index* id() { return id_.data(); }
+  std::uint8_t* crossed_ever() { return crossed_ever_.data(); }  // by particle id (diagnostic state)
   Real* drdt() { return drdt_.data(); }
   Real* dvdt() { return dvdt_.data(); }
   Real* drho() { return drho_.data(); }

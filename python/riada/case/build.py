@@ -1,0 +1,184 @@
+"""Case -> particles: fluid blocks on the lattice, wall particles, initial state.
+
+The lattice of spacing dp is anchored on the first tank's inner corner (else on the
+domain's lower corner, else on the origin), and every tank is snapped up to a whole
+number of dp (riada.geometry). Fluid nodes are removed where they would sit on or
+against a wall: on a tank face (closer than dp/2), inside a solid box or a closed STL
+obstacle, or closer than dp/2 to an STL wall particle. A fluid block that reaches out
+of every tank is an error, not something to trim silently.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from ..geometry import Tank, fill_box, hydrostatic_density
+from ..simulation import default_domain
+from .load import CaseError
+from .schema import Case, FluidBox, FluidSTL, SolidBox, TankWalls, WallSTL
+
+
+@dataclass
+class Particles:
+    """Everything a Simulation is built from, plus what each case item contributed."""
+
+    fluid_pos: np.ndarray
+    fluid_vel: np.ndarray
+    fluid_rho: np.ndarray
+    wall_pos: np.ndarray
+    wall_normal: np.ndarray
+    domain: tuple[np.ndarray, np.ndarray]
+    fluid_counts: list[int] = field(default_factory=list)   # per [[fluid]] table
+    wall_counts: list[int] = field(default_factory=list)    # per [[walls]] table
+    removed: list[int] = field(default_factory=list)        # fluid nodes carved out, per [[fluid]]
+
+
+def _load_stl(path: Path, scale: float, where: str):
+    import trimesh
+
+    if not path.is_file():
+        raise CaseError(f"{where}.file: no such STL file: {path}")
+    try:
+        mesh = trimesh.load(path, file_type="stl", force="mesh")
+    except Exception as e:  # trimesh raises many kinds on a bad file
+        raise CaseError(f"{where}.file: cannot read STL {path}: {e}") from None
+    if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
+        raise CaseError(f"{where}.file: {path} holds no triangles")
+    mesh.apply_scale(scale)
+    return mesh
+
+
+def _stl_walls(w: WallSTL, spacing: float, base: Path, where: str):
+    import trimesh
+
+    mesh = _load_stl(base / w.file, w.scale, where)
+    v, f = trimesh.remesh.subdivide_to_size(mesh.vertices, mesh.faces, max_edge=spacing)
+    fine = trimesh.Trimesh(v, f)  # merges the vertices shared by neighbouring triangles
+    nrm = np.asarray(fine.vertex_normals, float)  # outward for a consistently wound mesh
+    if w.fluid_side == "inside":
+        nrm = -nrm
+    return np.asarray(fine.vertices, float), nrm, mesh
+
+
+def _solid_box_walls(s: SolidBox, spacing: float):
+    """Wall particles on the faces of a solid box, normals pointing out of it."""
+    pos, nrm = Tank(tuple(s.lo), tuple(s.hi), open_top=False).wall_particles(spacing)
+    return pos, -nrm
+
+
+def build_particles(case: Case) -> Particles:
+    """Particles of `case`; a problem raises CaseError naming the case file and the item."""
+    try:
+        return _build(case)
+    except CaseError as e:
+        raise CaseError(f"{case._source}: {e}") from None
+
+
+def _build(case: Case) -> Particles:
+    p = case.physics
+    dp, dim = p.dp, case.dim
+    base = case._base_dir
+    tanks = [(i, Tank(tuple(w.lo), tuple(w.hi), w.open_top).snapped(dp)) for i, w in enumerate(case.walls)
+             if isinstance(w, TankWalls)]
+    if tanks:
+        origin = np.asarray(tanks[0][1].lo, float)
+    elif case.domain.lo is not None:
+        origin = np.asarray(case.domain.lo, float)
+    else:
+        origin = np.zeros(dim)
+
+    # walls
+    wall_pos, wall_nrm, wall_counts, obstacles, stl_solids = [], [], [], [], []
+    tank_of = dict(tanks)
+    for i, w in enumerate(case.walls):
+        spacing = w.spacing or dp / 2
+        if isinstance(w, TankWalls):
+            pos, nrm = tank_of[i].wall_particles(spacing)
+        elif isinstance(w, SolidBox):
+            pos, nrm = _solid_box_walls(w, spacing)
+            obstacles.append((np.asarray(w.lo) - 0.5 * dp, np.asarray(w.hi) + 0.5 * dp))
+        else:
+            pos, nrm, mesh = _stl_walls(w, spacing, base, f"walls[{i}]")
+            if w.fluid_side == "outside":
+                if not mesh.is_watertight:
+                    raise CaseError(f"walls[{i}].file: {w.file} is not a closed surface, so its inside is not "
+                                    "defined; close it, or set fluid_side = 'inside' for a vessel")
+                stl_solids.append(mesh)
+        wall_pos.append(pos)
+        wall_nrm.append(nrm)
+        wall_counts.append(len(pos))
+    wall_pos = np.concatenate(wall_pos) if wall_pos else np.zeros((0, dim))
+    wall_nrm = np.concatenate(wall_nrm) if wall_nrm else np.zeros((0, dim))
+    near_wall = cKDTree(wall_pos) if len(wall_pos) else None
+
+    # fluid
+    fpos, fvel, frho, counts, removed = [], [], [], [], []
+    g = abs(p.gravity[-1])
+    for i, f in enumerate(case.fluid):
+        where = f"fluid[{i}]"
+        if isinstance(f, FluidBox):
+            pts = fill_box(f.lo, f.hi, dp, origin=origin)
+        else:
+            mesh = _load_stl(base / f.file, f.scale, where)
+            if not mesh.is_watertight:
+                raise CaseError(f"{where}.file: {f.file} is not a closed surface: its inside cannot be filled")
+            lo, hi = mesh.bounds
+            pts = fill_box(lo, hi, dp, origin=origin)
+            pts = pts[mesh.contains(pts)] if len(pts) else pts
+        n0 = len(pts)
+        if tanks and n0:
+            inside = np.zeros(n0, bool)
+            for _, t in tanks:
+                inside |= np.all((pts >= np.asarray(t.lo) - 1e-9) & (pts <= np.asarray(t.hi) + 1e-9), axis=1)
+            if not inside.all():
+                k = int(np.argmin(inside))
+                raise CaseError(f"{where}: {int((~inside).sum())} of its {n0} particles lie outside every tank, "
+                                f"e.g. at {np.round(pts[k], 6).tolist()}: the fluid overlaps the tank walls "
+                                f"(tank {[round(float(x), 6) for x in tanks[0][1].lo]} .. {[round(float(x), 6) for x in tanks[0][1].hi]} "
+                                "after snapping to dp)")
+            keep = np.zeros(n0, bool)
+            for _, t in tanks:
+                keep |= t.clear_of_walls(pts, 0.5 * dp)
+            pts = pts[keep]
+        for lo, hi in obstacles:
+            pts = pts[~np.all((pts > lo) & (pts < hi), axis=1)]
+        for mesh in stl_solids:
+            if len(pts):
+                pts = pts[~mesh.contains(pts)]
+        if near_wall is not None and len(pts):
+            d, _ = near_wall.query(pts)
+            pts = pts[d >= 0.5 * dp]
+        if len(pts) == 0:
+            raise CaseError(f"{where}: no fluid particles: the block is thinner than dp = {dp} m or lies "
+                            "entirely inside a solid")
+        vel = np.zeros_like(pts) if f.velocity is None else np.tile(np.asarray(f.velocity, float), (len(pts), 1))
+        if f.density == "hydrostatic":
+            surface = pts[:, -1].max() + 0.5 * dp  # the top layer stands for the cube up to z + dp/2
+            rho = hydrostatic_density(pts, surface, p.rho0, p.cs_min, g, p.gamma)
+        else:
+            rho = np.full(len(pts), p.rho0)
+        fpos.append(pts)
+        fvel.append(vel)
+        frho.append(rho)
+        counts.append(len(pts))
+        removed.append(n0 - len(pts))
+    fluid_pos = np.concatenate(fpos)
+
+    # domain
+    if case.domain.lo is not None:
+        lo, hi = np.asarray(case.domain.lo, float), np.asarray(case.domain.hi, float)
+        for what, pts in (("fluid", fluid_pos), ("wall", wall_pos)):
+            out = ~np.all((pts >= lo) & (pts < hi), axis=1) if len(pts) else np.zeros(0, bool)
+            if out.any():
+                k = int(np.argmax(out))
+                raise CaseError(f"domain: {int(out.sum())} {what} particles lie outside the domain box "
+                                f"{lo.tolist()} .. {hi.tolist()}, e.g. at {np.round(pts[k], 6).tolist()}")
+        domain = (lo, hi)
+    else:
+        domain = default_domain(np.concatenate([fluid_pos, wall_pos]), p.h)
+    return Particles(fluid_pos, np.concatenate(fvel), np.concatenate(frho), wall_pos, wall_nrm, domain, counts,
+                     wall_counts, removed)

@@ -1,0 +1,208 @@
+"""The case file schema (TOML, SI units), version 1.
+
+A case is one TOML file:
+
+    schema_version = 1
+    name = "lobovsky_h30_dp0.02"
+    dim = 3
+    preset = "riada"            # or "paper" (presets.py)
+
+    [physics]                   # riada.PhysicsParams: dp and cs_min are required
+    dp = 0.02
+    cs_min = 7.0
+
+    [[walls]]                   # boundary particles: a tank, a solid box, an STL surface
+    kind = "tank"
+    lo = [0.0, 0.0, 0.0]
+    hi = [1.6, 0.15, 0.6]
+
+    [[fluid]]                   # fluid blocks: a box or a closed STL solid, on the lattice
+    kind = "box"
+    lo = [0.0, 0.0, 0.0]
+    hi = [0.6, 0.15, 0.3]
+
+    [run]
+    t_end = 10.0
+
+    [output]
+    interval = 0.05
+
+Every key has one documented default (`riada schema` prints them all). Unknown keys
+are errors (with a did-you-mean), so a typo never silently falls back to a default.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal, Union
+
+from pathlib import Path
+
+from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, field_validator, model_validator
+
+from ..params import PhysicsParams
+from .presets import PRESETS
+
+SCHEMA_VERSION = 1
+
+Coords = list[float]
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class _BoxShape(_Strict):
+    lo: Coords = Field(description="lower corner (m), dim coordinates")
+    hi: Coords = Field(description="upper corner (m), dim coordinates")
+
+    @model_validator(mode="after")
+    def _box(self):
+        if len(self.lo) != len(self.hi):
+            raise ValueError(f"lo has {len(self.lo)} coordinates but hi has {len(self.hi)}")
+        if len(self.lo) not in (2, 3):
+            raise ValueError(f"lo and hi need 2 or 3 coordinates, got {len(self.lo)}")
+        bad = [d for d in range(len(self.lo)) if self.hi[d] <= self.lo[d]]
+        if bad:
+            raise ValueError(f"hi must exceed lo on every axis (not on axis {'xyz'[bad[0]]}: "
+                             f"lo = {self.lo[bad[0]]}, hi = {self.hi[bad[0]]})")
+        return self
+
+
+class FluidBox(_BoxShape):
+    """A block of fluid filling the box (lo, hi] on the lattice of spacing dp."""
+
+    kind: Literal["box"] = Field(description="a rectangular block of fluid")
+    velocity: Coords | None = Field(None, description="initial velocity (m/s); default at rest")
+    density: Literal["hydrostatic", "uniform"] = Field(
+        "hydrostatic", description="initial density: hydrostatic below the block's own top, or rho0 everywhere")
+
+
+class FluidSTL(_Strict):
+    """The lattice nodes inside a closed (watertight) STL surface, 3D only."""
+
+    kind: Literal["stl"] = Field(description="fluid inside a closed STL surface")
+    file: str = Field(description="STL file, relative to the case file")
+    scale: float = Field(1.0, gt=0, description="factor applied to the STL coordinates (e.g. 0.001 for mm)")
+    velocity: Coords | None = Field(None, description="initial velocity (m/s); default at rest")
+    density: Literal["hydrostatic", "uniform"] = Field(
+        "hydrostatic", description="initial density: hydrostatic below the block's own top, or rho0 everywhere")
+
+
+class TankWalls(_BoxShape):
+    """The walls of a rectangular tank: its inner box is [lo, hi]."""
+
+    kind: Literal["tank"] = Field(description="an open or closed rectangular tank")
+    open_top: bool = Field(True, description="no wall on the top face")
+    spacing: float | None = Field(None, gt=0, description="wall particle spacing (m); default dp/2")
+
+
+class SolidBox(_BoxShape):
+    """A solid obstacle: wall particles on its outer faces; fluid inside it is removed."""
+
+    kind: Literal["box"] = Field(description="a solid rectangular obstacle")
+    spacing: float | None = Field(None, gt=0, description="wall particle spacing (m); default dp/2")
+
+
+class WallSTL(_Strict):
+    """Wall particles on an STL surface (its triangles subdivided to the spacing), 3D only."""
+
+    kind: Literal["stl"] = Field(description="walls sampled from an STL surface")
+    file: str = Field(description="STL file, relative to the case file")
+    scale: float = Field(1.0, gt=0, description="factor applied to the STL coordinates (e.g. 0.001 for mm)")
+    fluid_side: Literal["outside", "inside"] = Field(
+        "outside", description="which side of the surface the fluid is on (sets the wall normals); "
+        "'outside' for an obstacle, 'inside' for a vessel")
+    spacing: float | None = Field(None, gt=0, description="wall particle spacing (m); default dp/2")
+
+
+Fluid = Annotated[Union[FluidBox, FluidSTL], Field(discriminator="kind")]
+Walls = Annotated[Union[TankWalls, SolidBox, WallSTL], Field(discriminator="kind")]
+
+
+class Domain(_Strict):
+    """The box fluid particles must stay in; a particle leaving it is counted and frozen."""
+
+    lo: Coords | None = Field(None, description="lower corner (m); default: everything's bounding box - 4h")
+    hi: Coords | None = Field(None, description="upper corner (m); default: bounding box + 4h, plus its "
+                              "height again upwards (room for jets)")
+
+
+class Run(_Strict):
+    t_end: float = Field(gt=0, description="simulated time to run to (s)")
+    settle: float = Field(0.0, ge=0, description="seconds of dynamic relaxation before t = 0 (a fluid at rest "
+                          "finds its equilibrium against the walls); 0 = release at once, as a dam break")
+    threads: int | None = Field(None, ge=1, description="OpenMP threads; default all processors")
+    max_out_fraction: float = Field(
+        0.01, ge=0, le=1, description="stop the run when more than this fraction of the fluid has left the domain")
+
+
+class Output(_Strict):
+    interval: float = Field(0.05, gt=0, description="particle snapshot interval (s of simulated time)")
+    timeseries_interval: float = Field(0.01, gt=0, description="time-series row interval (s)")
+    checkpoint_interval: float = Field(0.5, gt=0, description="checkpoint interval (s); the last one is kept")
+    format: Literal["vtu"] = Field("vtu", description="particle snapshot format: VTK XML unstructured grid "
+                                   "per frame plus a .pvd series (ParaView opens it directly)")
+    walls: bool = Field(True, description="write the wall particles once, as walls.vtu")
+
+
+class Case(_Strict):
+    """A riada case: geometry, physics, run and output settings."""
+
+    schema_version: Literal[1] = Field(description="version of this schema; 1")
+    name: str = Field("case", description="name of the case (used in file names and reports)")
+    description: str = Field("", description="free text")
+    dim: Literal[2, 3] = Field(description="2 (the x-z plane) or 3")
+    preset: Literal["riada", "paper"] = Field("riada", description="physics defaults to start from (presets.py)")
+    physics: PhysicsParams = Field(description="physics and numerics (riada.PhysicsParams)")
+    fluid: list[Fluid] = Field(description="fluid blocks ([[fluid]] tables)")
+    walls: list[Walls] = Field(default_factory=list, description="boundary particles ([[walls]] tables)")
+    domain: Domain = Field(default_factory=Domain, description="the box particles must stay in")
+    run: Run = Field(description="how long to run")
+    output: Output = Field(default_factory=Output, description="what to write and when")
+    _base_dir: Path = PrivateAttr(default_factory=Path.cwd)  # STL paths are relative to it
+    _source: str = PrivateAttr("<case>")  # the file it came from, for messages
+
+    @model_validator(mode="before")
+    @classmethod
+    def _apply_preset(cls, data):
+        """physics = preset values under the keys the case sets; gravity follows dim."""
+        if not isinstance(data, dict):
+            return data
+        preset = data.get("preset", "riada")
+        phys = data.get("physics")
+        if isinstance(phys, dict) and preset in PRESETS:
+            merged = {**PRESETS[preset], **phys}
+            if "gravity" not in phys and data.get("dim") in (2, 3):
+                merged["gravity"] = (0.0, -9.81) if data["dim"] == 2 else (0.0, 0.0, -9.81)
+            data = {**data, "physics": merged}
+        return data
+
+    @field_validator("fluid")
+    @classmethod
+    def _some_fluid(cls, v):
+        if not v:
+            raise ValueError("the case has no fluid: add at least one [[fluid]] table")
+        return v
+
+    @model_validator(mode="after")
+    def _dims(self):
+        def check(where, coords):
+            if coords is not None and len(coords) != self.dim:
+                raise ValueError(f"{where} has {len(coords)} coordinates but the case is {self.dim}D")
+
+        check("physics.gravity", self.physics.gravity)
+        for i, f in enumerate(self.fluid):
+            for k in ("lo", "hi", "velocity"):
+                check(f"fluid[{i}].{k}", getattr(f, k, None))
+            if f.kind == "stl" and self.dim != 3:
+                raise ValueError(f"fluid[{i}]: STL fluid needs dim = 3")
+        for i, w in enumerate(self.walls):
+            for k in ("lo", "hi"):
+                check(f"walls[{i}].{k}", getattr(w, k, None))
+            if w.kind == "stl" and self.dim != 3:
+                raise ValueError(f"walls[{i}]: STL walls need dim = 3")
+        check("domain.lo", self.domain.lo)
+        check("domain.hi", self.domain.hi)
+        if (self.domain.lo is None) != (self.domain.hi is None):
+            raise ValueError("domain: give both lo and hi, or neither")
+        return self

@@ -1,0 +1,173 @@
+"""The `riada` command: run, check, info, schema. A thin layer over the Python API
+(riada.load_case, Simulation.from_case, Simulation.run); every case problem is a
+one-paragraph message and exit code 2, never a traceback."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Annotated, Optional
+
+import typer
+from rich.console import Console
+from rich.markup import escape
+from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+from rich.table import Table
+
+from . import __version__, _core
+from .case import CaseError, load_case
+
+app = typer.Typer(add_completion=False, no_args_is_help=True, help="riada: weakly-compressible SPH for hydraulic engineering.")
+err = Console(stderr=True)
+out = Console()
+
+EXIT = {"finished": 0, "failed": 1, "escaped": 1, "interrupted": 130}
+
+SetOpt = Annotated[Optional[list[str]], typer.Option("--set", help="override a case key, e.g. --set physics.alpha=0.02")]
+
+
+def _load(case: Path, overrides):
+    try:
+        return load_case(case, overrides)
+    except CaseError as e:
+        err.print(f"[bold red]error:[/] {escape(str(e))}", highlight=False, soft_wrap=True)
+        raise typer.Exit(2) from None
+
+
+def _build(c, threads):
+    from .simulation import Simulation
+
+    try:
+        return Simulation.from_case(c, threads=threads)
+    except CaseError as e:
+        err.print(f"[bold red]error:[/] {escape(str(e))}", highlight=False, soft_wrap=True)
+        raise typer.Exit(2) from None
+
+
+class _Reporter:
+    """A live progress bar on a terminal; otherwise a log line every `every` wall seconds."""
+
+    def __init__(self, console: Console, every: float = 10.0):
+        self.con, self.every, self.last = console, every, -1e30
+        self.bar = None
+        if console.is_terminal:
+            self.bar = Progress(
+                TextColumn("[bold]t = {task.fields[t]:.3f} s"), BarColumn(), TextColumn("{task.percentage:>3.0f}%"),
+                TextColumn("dt {task.fields[dt]:.1e} s  cs {task.fields[cs]:.1f} m/s  E/E0 {task.fields[e]:.3f}  "
+                           "{task.fields[rate]:.2e} particle-steps/s"),
+                TimeRemainingColumn(), console=console, transient=False)
+
+    def __enter__(self):
+        if self.bar:
+            self.bar.__enter__()
+            self.task = self.bar.add_task("run", total=1.0, t=0.0, dt=0.0, cs=0.0, e=1.0, rate=0.0)
+        return self
+
+    def __exit__(self, *a):
+        if self.bar:
+            self.bar.__exit__(*a)
+
+    def __call__(self, p):
+        d = p.diagnostics
+        e = d.e_total / p.e0 if p.e0 else float("nan")
+        frac = (p.t - p.t_start) / max(p.t_end - p.t_start, 1e-30)
+        if self.bar:
+            self.bar.update(self.task, completed=frac, t=p.t, dt=d.dt, cs=d.cs, e=e, rate=p.particle_steps_per_s)
+        elif time.monotonic() - self.last >= self.every or p.t >= p.t_end:
+            self.last = time.monotonic()
+            self.con.print(f"t = {p.t:.4f} / {p.t_end:g} s ({100 * frac:.0f} %), dt = {d.dt:.2e} s, cs = {d.cs:.1f} m/s, "
+                           f"E/E0 = {e:.4f}, {p.particle_steps_per_s:.3g} particle-steps/s, wall {p.wall_s:.0f} s",
+                           highlight=False)
+
+
+@app.command()
+def run(case: Annotated[Path, typer.Argument(help="case file (TOML)")],
+        out_dir: Annotated[Optional[Path], typer.Option("--out", help="run folder (default ./<case name>_out)")] = None,
+        t_end: Annotated[Optional[float], typer.Option("--t-end", help="simulated time to reach (s)")] = None,
+        set_: SetOpt = None,
+        threads: Annotated[Optional[int], typer.Option("--threads", min=1, help="OpenMP threads")] = None,
+        resume: Annotated[bool, typer.Option("--resume", help="continue from the run folder's last checkpoint")] = False):
+    """Validate CASE, build its particles, run it and write the run folder."""
+    c = _load(case, set_)
+    folder = out_dir or Path(f"{c.name}_out")
+    from .io import RunDir
+
+    if not resume and RunDir(folder).holds_a_run():
+        err.print(f"[bold red]error:[/] {folder} already holds a run: pass --resume to continue it, or choose "
+                  "another --out (nothing was written)", highlight=False)
+        raise typer.Exit(2)
+    sim = _build(c, threads)
+    d = sim.diagnostics
+    out.print(f"riada {__version__}: {c.name} ({c.dim}D), {sim.n_fluid} fluid + {d.n_boundary} wall particles, "
+              f"{sim.threads} threads -> {folder}", highlight=False)
+    if c.run.settle > 0 and not resume:
+        out.print(f"settling for {c.run.settle:g} s (dynamic relaxation) before t = 0 ...", highlight=False)
+    try:
+        with _Reporter(out) as rep:
+            info = sim.run(folder, t_end=t_end, resume=resume, callback=rep)
+    except CaseError as e:
+        err.print(f"[bold red]error:[/] {escape(str(e))}", highlight=False, soft_wrap=True)
+        raise typer.Exit(2) from None
+    seg = info["this_segment"]
+    rate = seg["particle_steps_per_s"] or 0.0
+    msg = (f"{info['status']} at t = {info['t']:.6g} s: {info['steps']} steps, {info['wall_s']:.1f} s wall in all "
+           f"({rate:.3g} particle-steps/s this run); wrote {folder}/particles.pvd, timeseries.csv, run.json")
+    if info["status"] == "finished":
+        out.print(escape(msg), highlight=False)
+    else:
+        err.print(f"[bold red]{info['status']}:[/] {escape(info['message'])}", highlight=False, soft_wrap=True)
+        err.print(escape(msg) + " (the last good checkpoint and snapshot are kept)", highlight=False)
+    raise typer.Exit(EXIT.get(info["status"], 1))
+
+
+@app.command()
+def check(case: Annotated[Path, typer.Argument(help="case file (TOML)")], set_: SetOpt = None):
+    """Validate CASE and report its particle counts, without running it."""
+    from .case import build_particles
+
+    c = _load(case, set_)
+    try:
+        p = build_particles(c)
+    except CaseError as e:
+        err.print(f"[bold red]error:[/] {escape(str(e))}", highlight=False, soft_wrap=True)
+        raise typer.Exit(2) from None
+    t = Table(title=f"{c.name}: valid ({c.dim}D, dp = {c.physics.dp} m, preset {c.preset})")
+    t.add_column("item")
+    t.add_column("particles", justify="right")
+    t.add_column("note")
+    for i, (f, n) in enumerate(zip(c.fluid, p.fluid_counts)):
+        t.add_row(f"fluid[{i}] {f.kind}", str(n), f"{p.removed[i]} lattice nodes carved out" if p.removed[i] else "")
+    for i, (w, n) in enumerate(zip(c.walls, p.wall_counts)):
+        t.add_row(f"walls[{i}] {w.kind}", str(n), "")
+    t.add_row("[bold]fluid total", str(len(p.fluid_pos)), "")
+    t.add_row("[bold]walls total", str(len(p.wall_pos)), "")
+    out.print(t)
+    lo, hi = p.domain
+    out.print(escape(f"domain {lo.round(4).tolist()} .. {hi.round(4).tolist()}; t_end = {c.run.t_end} s"),
+              highlight=False)
+
+
+@app.command()
+def info():
+    """Version, build options, backends and threads."""
+    out.print(f"riada {__version__}")
+    out.print(f"  real type   : {_core.real_dtype}")
+    out.print(f"  backends    : openmp ({'on' if _core.openmp else 'off: serial build'}); cuda: not built")
+    out.print(f"  processors  : {_core.num_procs()}, OpenMP max threads {_core.max_threads()}")
+    out.print(f"  variants    : {', '.join(n for n in dir(_core) if n.startswith('Solver') and n[6:7].isdigit())}")
+
+
+@app.command()
+def schema():
+    """Every case-file key with its type, default and meaning (Markdown table)."""
+    from .case.describe import schema_markdown
+
+    out.print(schema_markdown(), highlight=False, markup=False, soft_wrap=True)
+
+
+def main():
+    app()
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,227 @@
+"""The run loop between outputs: advance the engine from one output event to the next
+and write the run folder (io/rundir.py) as it goes.
+
+Events sit at whole multiples of their intervals (snapshots, time-series rows,
+checkpoints) and at t_end; the engine lands exactly on each. A resumed run therefore
+advances through the same event times as an uninterrupted one, and since the engine
+is deterministic, ends in the same state bit for bit (tests/smoke/test_resume.py).
+
+A run stops early, keeping its last good checkpoint and snapshot, when the engine
+reports a non-finite state or a collapsing time step (SimulationError), when more than
+run.max_out_fraction of the fluid has left the domain, or on Ctrl-C (a checkpoint of
+the current state is written first). run.json says which, when and where.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import platform
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from . import __version__, _core
+from .case import Case, CaseError
+from .io import PvdSeries, RunDir, TimeSeriesWriter, read_checkpoint, write_checkpoint, write_particles
+from .simulation import Simulation, SimulationError
+
+TIMESERIES_COLUMNS = ["t", "dt", "cs", "steps", "e_kin", "e_pot", "e_total", "max_v", "rho_mean", "rho_std",
+                      "n_out", "n_behind_wall", "n_crossed_ever", "wall_s"]
+_EPS = 1e-9  # relative tolerance on event times
+
+
+def resolved_case(case: Case) -> dict:
+    """The case with every default filled in (derived defaults made explicit)."""
+    d = case.model_dump(mode="json")
+    p = case.physics
+    d["physics"]["lj_r0"] = p.resolved_lj_r0
+    d["physics"]["shifting_fs"] = p.shifting_fs if p.shifting_fs is not None else (2.75 if case.dim == 3 else 1.5)
+    d["physics"]["shifting_isolated"] = (p.shifting_isolated if p.shifting_isolated is not None
+                                         else (1.0 if case.dim == 3 else 0.7))
+    return d
+
+
+def case_fingerprint(resolved: dict) -> str:
+    """Hash of what decides the trajectory: everything but the name, description, t_end
+    and thread count (results are identical across thread counts)."""
+    d = json.loads(json.dumps(resolved))
+    for k in ("name", "description"):
+        d.pop(k, None)
+    d.get("run", {}).pop("t_end", None)
+    d.get("run", {}).pop("threads", None)
+    return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:16]
+
+
+def build_info() -> dict:
+    return {"version": __version__, "real": _core.real_dtype, "openmp": bool(_core.openmp), "backend": "openmp",
+            "python": platform.python_version(), "machine": platform.machine(), "processors": _core.num_procs()}
+
+
+@dataclass
+class RunProgress:
+    """What a callback gets after every chunk of the run."""
+
+    t: float
+    t_start: float
+    t_end: float
+    wall_s: float
+    particle_steps_per_s: float
+    diagnostics: object
+    e0: float
+    phase: str = "run"  # "settle" while settling
+
+
+class Runner:
+    """Runs a Simulation built from a case into a run folder."""
+
+    def __init__(self, sim: Simulation, case: Case, out: str | Path):
+        self.sim, self.case = sim, case
+        self.dir = RunDir(out)
+        self.resolved = resolved_case(case)
+        self.fingerprint = case_fingerprint(self.resolved)
+
+    # ---- bookkeeping ----
+    def _meta(self, wall_s: float) -> dict:
+        return {"fingerprint": self.fingerprint, "frame": self.frame, "wall_s": wall_s, "e0": self.e0,
+                "version": __version__}
+
+    def _write_frame(self) -> None:
+        f = self.sim.fields_by_id()
+        data = {"velocity": f["velocity"], "density": f["density"], "pressure": f["pressure"],
+                "id": np.arange(self.sim.n_fluid, dtype=np.int64)}
+        name = self.dir.frame(self.frame)
+        write_particles(name, f["position"], data)
+        self.pvd.add(self.sim.time, str(name.relative_to(self.dir.path)))
+        self.frame += 1
+
+    def _write_row(self, wall_s: float) -> None:
+        d = self.sim.diagnostics.as_dict()
+        d["wall_s"] = round(wall_s, 3)
+        self.series.write(d)
+
+    def _checkpoint(self, wall_s: float) -> None:
+        write_checkpoint(self.dir.checkpoint, self.sim.get_state(), self._meta(wall_s))
+
+    def _info(self, status: str, wall_s: float, steps0: int, t0: float, message: str = "") -> dict:
+        d = self.sim.diagnostics
+        steps = d.steps - steps0
+        info = {
+            "case": self.case.name, "status": status, "message": message, "t": d.t, "t_end": self.t_end,
+            "steps": d.steps, "build": build_info(), "threads": self.sim.threads,
+            "particles": {"fluid": self.sim.n_fluid, "boundary": d.n_boundary},
+            "wall_s": round(wall_s, 3),
+            "this_segment": {"from_t": t0, "steps": steps, "wall_s": round(self.segment_wall, 3),
+                             "particle_steps_per_s": steps * self.sim.n_fluid / self.segment_wall
+                             if self.segment_wall > 0 else None},
+            "fingerprint": self.fingerprint,
+        }
+        self.dir.write_info(info)
+        return info
+
+    # ---- the loop ----
+    def run(self, t_end: float | None = None, resume: bool = False,
+            callback: Callable[[RunProgress], None] | None = None) -> dict:
+        sim, case, rd = self.sim, self.case, self.dir
+        self.t_end = float(t_end if t_end is not None else case.run.t_end)
+        out = case.output
+        wall_before = 0.0
+        if resume:
+            wall_before = self._resume()
+        else:
+            if rd.holds_a_run():
+                raise CaseError(f"{rd.path} already holds a run: pass --resume to continue it, "
+                                "or choose another output folder (nothing was written)")
+            rd.create()
+            rd.write_case(self.resolved)
+            if out.walls and len(sim.walls[0]):
+                write_particles(rd.walls, sim.walls[0], {"normal": sim.walls[1]})
+            self.pvd = PvdSeries(rd.pvd)
+            self.frame = 0
+            if case.run.settle > 0:
+                t_settle = time.perf_counter()
+                sim.settle(duration=case.run.settle)
+                wall_before += time.perf_counter() - t_settle
+            self.e0 = sim.diagnostics.e_total
+        self.series = TimeSeriesWriter(rd.timeseries, TIMESERIES_COLUMNS)
+        steps0, t0 = sim.diagnostics.steps, sim.time
+        start = time.perf_counter()
+        self.segment_wall = 0.0
+        wall = lambda: wall_before + (time.perf_counter() - start)  # noqa: E731
+        status, message = "finished", ""
+        try:
+            if not resume:
+                self._write_frame()
+                self._write_row(wall())
+                self._checkpoint(wall())
+            self._info("running", wall(), steps0, t0)
+            while sim.time < self.t_end * (1 - _EPS):
+                target = min(self._next(out.interval), self._next(out.timeseries_interval),
+                             self._next(out.checkpoint_interval), self.t_end)
+                sim.advance(target)
+                self.segment_wall = time.perf_counter() - start
+                d = sim.diagnostics
+                if self._due(out.timeseries_interval) or sim.time >= self.t_end * (1 - _EPS):
+                    self._write_row(wall())
+                if self._due(out.interval):
+                    self._write_frame()
+                if self._due(out.checkpoint_interval):
+                    self._checkpoint(wall())
+                if callback:
+                    rate = (d.steps - steps0) * sim.n_fluid / self.segment_wall if self.segment_wall > 0 else 0.0
+                    callback(RunProgress(sim.time, t0, self.t_end, wall(), rate, d, self.e0))
+                if d.n_out > case.run.max_out_fraction * sim.n_fluid:
+                    f = sim.fields
+                    where = np.round(f["position"][-1], 4).tolist()  # out-of-box particles sort last
+                    raise _Escaped(f"{d.n_out} of {sim.n_fluid} fluid particles have left the domain box by "
+                                   f"t = {d.t:.4f} s (limit run.max_out_fraction = {case.run.max_out_fraction}), "
+                                   f"e.g. one at {where}")
+            if not self._due(out.interval):
+                self._write_frame()  # the state at t_end
+            self._checkpoint(wall())
+        except SimulationError as e:
+            status, message = "failed", str(e)
+        except _Escaped as e:
+            status, message = "escaped", str(e)
+        except KeyboardInterrupt:
+            self._checkpoint(wall())
+            status, message = "interrupted", f"interrupted at t = {sim.time:.6g} s; checkpoint written"
+        finally:
+            self.series.close()
+        self.segment_wall = time.perf_counter() - start
+        return self._info(status, wall(), steps0, t0, message)
+
+    def _next(self, interval: float) -> float:
+        k = math.floor(self.sim.time / interval * (1 + _EPS) + _EPS) + 1
+        return k * interval
+
+    def _due(self, interval: float) -> bool:
+        k = round(self.sim.time / interval)
+        return k > 0 and abs(self.sim.time - k * interval) <= _EPS * max(1.0, self.sim.time)
+
+    def _resume(self) -> float:
+        rd = self.dir
+        if not rd.checkpoint.exists():
+            raise CaseError(f"{rd.path}: no checkpoint.h5 to resume from")
+        state, meta = read_checkpoint(rd.checkpoint)
+        if meta.get("fingerprint") != self.fingerprint:
+            raise CaseError(f"{rd.path}: the checkpoint belongs to a different case (or different settings) "
+                            f"than the one given: compare with {rd.case}; only run.t_end and run.threads may change")
+        self.sim.set_state(state)
+        self.e0 = meta["e0"]
+        self.frame = int(meta["frame"])
+        TimeSeriesWriter.truncate_after(rd.timeseries, self.sim.time)
+        self.pvd = PvdSeries.read(rd.pvd)
+        for f in self.pvd.truncate_after(self.sim.time):
+            (rd.path / f).unlink(missing_ok=True)
+        self.pvd.frames = self.pvd.frames[: self.frame]
+        self.pvd.write()
+        return float(meta.get("wall_s", 0.0))
+
+
+class _Escaped(Exception):
+    pass
