@@ -18,8 +18,8 @@ from . import __version__, _core
 from .case import CaseError, load_case
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, help="riada: weakly-compressible SPH for hydraulic engineering.")
-err = Console(stderr=True)
-out = Console()
+err = Console(stderr=True, soft_wrap=True)
+out = Console(soft_wrap=True)
 
 EXIT = {"finished": 0, "failed": 1, "escaped": 1, "interrupted": 130}
 

@@ -29,7 +29,7 @@ class PhysicsParams(BaseModel):
     beta: float = Field(0.0, ge=0, description="Monaghan (1994) quadratic viscosity beta")
     eta2_factor: float = Field(0.01, gt=0, description="eta^2 = eta2_factor * h^2 in mu_ab")
     xsph_eps: float = Field(0.5, ge=0, le=1, description="XSPH epsilon")
-    gravity: tuple[float, ...] = Field((0.0, 0.0, -9.81), description="gravity vector (m/s^2), 2 or 3 components")
+    gravity: tuple[float, ...] = Field((0.0, 0.0, -9.81), description="gravity vector (m/s^2), 2 or 3 components; in a case file the default follows dim")
     kernel: KernelName = Field("wendland_c2", description="smoothing kernel")
     lj_D: float = Field(5.0, ge=0, description="Lennard-Jones wall strength D (m^2/s^2), paper eq. 6")
     lj_p1: int = Field(4, ge=1, description="Lennard-Jones exponent p1")

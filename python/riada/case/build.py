@@ -92,7 +92,7 @@ def _build(case: Case) -> Particles:
         origin = np.zeros(dim)
 
     # walls
-    wall_pos, wall_nrm, wall_counts, obstacles, stl_solids = [], [], [], [], []
+    wall_pos, wall_nrm, wall_counts, obstacles, stl_solids, stl_pos = [], [], [], [], [], []
     tank_of = dict(tanks)
     for i, w in enumerate(case.walls):
         spacing = w.spacing or dp / 2
@@ -103,6 +103,7 @@ def _build(case: Case) -> Particles:
             obstacles.append((np.asarray(w.lo) - 0.5 * dp, np.asarray(w.hi) + 0.5 * dp))
         else:
             pos, nrm, mesh = _stl_walls(w, spacing, base, f"walls[{i}]")
+            stl_pos.append(pos)
             if w.fluid_side == "outside":
                 if not mesh.is_watertight:
                     raise CaseError(f"walls[{i}].file: {w.file} is not a closed surface, so its inside is not "
@@ -113,7 +114,8 @@ def _build(case: Case) -> Particles:
         wall_counts.append(len(pos))
     wall_pos = np.concatenate(wall_pos) if wall_pos else np.zeros((0, dim))
     wall_nrm = np.concatenate(wall_nrm) if wall_nrm else np.zeros((0, dim))
-    near_wall = cKDTree(wall_pos) if len(wall_pos) else None
+    # tanks and boxes are carved analytically; STL walls by distance to their particles
+    near_wall = cKDTree(np.concatenate(stl_pos)) if stl_pos else None
 
     # fluid
     fpos, fvel, frho, counts, removed = [], [], [], [], []

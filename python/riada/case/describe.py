@@ -54,5 +54,6 @@ def describe(model: type[BaseModel] = Case, prefix: str = "") -> list[tuple[str,
 def schema_markdown() -> str:
     lines = ["| key | type | default | meaning |", "|---|---|---|---|"]
     for k, t, d, m in describe():
-        lines.append(f"| `{k}` | {t} | {d} | {m} |".replace("\n", " "))
+        cells = [f"`{k}`", t, d, m]
+        lines.append("| " + " | ".join(c.replace("|", "\\|").replace("\n", " ") for c in cells) + " |")
     return "\n".join(lines)

@@ -43,6 +43,9 @@ def _model_at(loc) -> type[BaseModel] | None:
     for part in loc[:-1]:
         if isinstance(part, int):
             continue
+        if isinstance(model, list):  # a union: this part is the discriminator tag
+            model = next((m for m in model if part in typing.get_args(m.model_fields["kind"].annotation)), None)
+            continue
         if not (isinstance(model, type) and issubclass(model, BaseModel)):
             return None
         if part in model.model_fields:
@@ -62,8 +65,6 @@ def _model_at(loc) -> type[BaseModel] | None:
                     continue
                 model = ann
                 break
-        elif isinstance(model, list):  # discriminated union member chosen by tag
-            model = next((m for m in model if part in typing.get_args(m.model_fields["kind"].annotation)), None)
         else:
             return None
     if isinstance(model, type) and issubclass(model, BaseModel):

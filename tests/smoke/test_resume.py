@@ -1,0 +1,93 @@
+"""Kill a run with SIGKILL mid-way, resume it: the end state equals that of an
+uninterrupted run bit for bit (CPU backend, same thread count), and the time series
+and snapshot series are those of the uninterrupted run (issue 3). Ctrl-C writes a
+checkpoint and exits cleanly."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from riada.io import read_checkpoint
+
+CASES = Path(__file__).resolve().parents[2] / "cases"
+ARGS = ["--threads", "1", "--t-end", "1.5", "--set", "physics.dp=0.02", "--set", "output.checkpoint_interval=0.1",
+        "--set", "output.interval=0.05"]
+
+
+def riada(*args, **kw):
+    return [sys.executable, "-m", "riada.cli", *map(str, args)]
+
+
+def wait_for_time(folder: Path, t: float, proc, timeout=120.0):
+    """Poll the time series until it reaches simulated time t."""
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if proc.poll() is not None:
+            raise AssertionError(f"the run ended before t = {t} s (rc {proc.returncode})")
+        try:
+            ts = pd.read_csv(folder / "timeseries.csv")
+            if len(ts) and ts["t"].iloc[-1] >= t:
+                return
+        except (FileNotFoundError, pd.errors.EmptyDataError, KeyError):
+            pass
+        time.sleep(0.02)
+    raise AssertionError("timed out")
+
+
+def test_resume_after_sigkill_is_bit_identical(tmp_path):
+    case = CASES / "dam_break_2d.toml"
+    ref, killed = tmp_path / "ref", tmp_path / "killed"
+    subprocess.run(riada("run", case, "--out", ref, *ARGS), check=True, capture_output=True)
+
+    p = subprocess.Popen(riada("run", case, "--out", killed, *ARGS), stdout=subprocess.DEVNULL,
+                         stderr=subprocess.DEVNULL)
+    wait_for_time(killed, 0.45, p)
+    p.send_signal(signal.SIGKILL)
+    p.wait()
+    assert p.returncode == -signal.SIGKILL
+    mid, _ = read_checkpoint(killed / "checkpoint.h5")
+    assert 0.0 < mid["t"] < 1.5
+
+    r = subprocess.run(riada("run", case, "--out", killed, *ARGS, "--resume"), capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    a, _ = read_checkpoint(ref / "checkpoint.h5")
+    b, _ = read_checkpoint(killed / "checkpoint.h5")
+    assert a["t"] == b["t"] == 1.5 and a["steps"] == b["steps"]
+    for k in ("position", "velocity", "density", "crossed_ever"):
+        assert np.array_equal(a[k], b[k]), k
+    ta, tb = pd.read_csv(ref / "timeseries.csv"), pd.read_csv(killed / "timeseries.csv")
+    cols = [c for c in ta.columns if c != "wall_s"]
+    pd.testing.assert_frame_equal(ta[cols], tb[cols])
+    assert (ref / "particles.pvd").read_text() == (killed / "particles.pvd").read_text()
+
+
+def test_resume_refuses_a_different_case(tmp_path):
+    case = CASES / "dam_break_2d.toml"
+    out = tmp_path / "r"
+    short = ["--threads", "1", "--t-end", "0.05", "--set", "physics.dp=0.02"]
+    subprocess.run(riada("run", case, "--out", out, *short), check=True, capture_output=True)
+    r = subprocess.run(riada("run", case, "--out", out, *short, "--set", "physics.alpha=0.5", "--resume"),
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and "different case" in r.stderr
+
+
+def test_ctrl_c_writes_a_checkpoint_and_exits_cleanly(tmp_path):
+    case = CASES / "dam_break_2d.toml"
+    out = tmp_path / "r"
+    p = subprocess.Popen(riada("run", case, "--out", out, *ARGS), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True)
+    wait_for_time(out, 0.22, p)
+    p.send_signal(signal.SIGINT)
+    stdout, stderr = p.communicate(timeout=60)
+    assert p.returncode == 130, stderr
+    assert "Traceback" not in stderr and "interrupted" in stderr
+    state, _ = read_checkpoint(out / "checkpoint.h5")
+    assert state["t"] >= 0.22
+    r = subprocess.run(riada("run", case, "--out", out, *ARGS, "--resume"), capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
