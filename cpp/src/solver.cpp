@@ -353,9 +353,24 @@ Status Solver<Dim, Kernel>::step_once(double dt_cap) {
   scan_state();
   if (nonfinite_ > 0) {
     // keep the last good state: u^n is still in the base buffers
+    // where: the bad particle of lowest id, at its last good position (u^n, same order)
+    Index worst = n_, worst_id = 0;
+    for (Index i = 0; i < n_; ++i) {
+      bool bad = !std::isfinite(rho_[i]) || rho_[i] <= Real(0);
+      for (int d = 0; d < Dim; ++d) bad = bad || !std::isfinite(pos_[d * n_ + i]) || !std::isfinite(vel_[d * n_ + i]);
+      if (bad && (worst == n_ || id_[i] < worst_id)) {
+        worst = i;
+        worst_id = id_[i];
+      }
+    }
     std::ostringstream s;
     s << nonfinite_ << " fluid particles got a non-finite or non-positive velocity/density in the step from t = "
-      << t_ << " s (dt = " << dt << " s); state restored to t = " << t_ << " s";
+      << t_ << " s (dt = " << dt << " s, cs = " << cs_ << " m/s); state restored to t = " << t_ << " s";
+    if (worst < n_) {
+      s << "; first: particle " << worst_id << ", last good position (";
+      for (int d = 0; d < Dim; ++d) s << (d ? ", " : "") << pos0_[d * n_ + worst];
+      s << ") m";
+    }
     diag_.message = s.str();
     std::copy(pos0_.begin(), pos0_.end(), pos_.begin());
     std::copy(vel0_.begin(), vel0_.end(), vel_.begin());

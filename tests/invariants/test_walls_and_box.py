@@ -58,8 +58,9 @@ def test_non_finite_state_stops_and_restores_last_good_state():
     t_good = sim.time
     good = sim.fields_by_id()["position"].copy()
     sim._solver.rho()[3] = np.inf  # corrupt one density: the next step goes non-finite
-    with pytest.raises(SimulationError, match="non-finite"):
+    with pytest.raises(SimulationError, match="non-finite") as e:
         sim.step(1)
+    assert "first: particle" in str(e.value) and "last good position" in str(e.value)  # when and where
     assert sim.time == t_good
     restored = sim.fields_by_id()["position"]
     assert np.array_equal(restored, good)

@@ -10,15 +10,24 @@ import riada
 from riada import demo
 
 
-def test_demo_writes_time_series_and_particles(tmp_path, capsys):
-    assert demo.main(["--out", str(tmp_path), "--t-end", "0.04", "--dp", "0.04"]) == 0
-    rows = list(csv.DictReader((tmp_path / "timeseries.csv").open()))
-    assert len(rows) == 2 and float(rows[-1]["t"]) == pytest.approx(0.04)
+def test_demo_writes_a_run_folder(tmp_path, capsys):
+    out = tmp_path / "demo"
+    assert demo.main(["--out", str(out), "--t-end", "0.04", "--dp", "0.04"]) == 0
+    rows = list(csv.DictReader((out / "timeseries.csv").open()))
+    assert len(rows) == 5 and float(rows[-1]["t"]) == pytest.approx(0.04)
     assert {"e_kin", "e_pot", "e_total", "cs", "dt", "n_out", "n_crossed_ever"} <= rows[0].keys()
-    f = np.load(tmp_path / "final_particles.npz")
-    assert f["position"].shape == (len(f["density"]), 3)
-    out = capsys.readouterr().out
-    assert "wrote" in out and "timeseries.csv" in out
+    r = riada.read_run(out)
+    assert r.times == pytest.approx([0.0, 0.02, 0.04])
+    assert r.snapshot(-1)["position"].shape == (r.info["particles"]["fluid"], 3)
+    text = capsys.readouterr().out
+    assert "wrote" in text and "particles.pvd" in text
+    # running it again replaces the demo's own folder, and only that
+    assert demo.main(["--out", str(out), "--t-end", "0.02", "--dp", "0.04"]) == 0
+    other = tmp_path / "other"
+    other.mkdir()
+    (other / "run.json").write_text('{"case": "mine"}')
+    assert demo.main(["--out", str(other), "--t-end", "0.02", "--dp", "0.04"]) == 2
+    assert (other / "run.json").read_text() == '{"case": "mine"}'
 
 
 @pytest.mark.parametrize("dim", [2, 3])
