@@ -250,6 +250,8 @@ NB_MODULE(_core, m) {
       .def_rw("cell_factor", &P::cell_factor)
       .def_rw("damping", &P::damping)
       .def_rw("tensile_eps", &P::tensile_eps)
+      .def_rw("cs_keep_pressure", &P::cs_keep_pressure)
+      .def_rw("xsph_wall_guard", &P::xsph_wall_guard)
       .def_rw("shifting_A", &P::shifting_A)
       .def_rw("shifting_R", &P::shifting_R)
       .def_rw("shifting_fs", &P::shifting_fs)
@@ -288,6 +290,10 @@ NB_MODULE(_core, m) {
   });
   t.def("tait_density", [](double p, double rho0, double cs, double gamma) {
     return double(riada::physics::TaitEOS::make(Real(rho0), Real(cs), Real(gamma)).density(Real(p)));
+  });
+  t.def("tait_density_keeping_pressure", [](double rho, double rho0, double cs_from, double cs_to, double gamma) {
+    const auto from = riada::physics::TaitEOS::make(Real(rho0), Real(cs_from), Real(gamma));
+    return double(riada::physics::TaitEOS::make(Real(rho0), Real(cs_to), Real(gamma)).density_keeping_pressure(Real(rho), from));
   });
   t.def("lj_factor", [](double r, double D, double r0, int p1, int p2) {
     return double(riada::physics::LennardJones::make(Real(D), Real(r0), p1, p2).factor(Real(r * r)));

@@ -185,6 +185,7 @@ void Solver<Dim, Kernel>::gather_rates(bool wall_check, bool shift) {
   f.visc = physics::Monaghan1994::make(h, Real(p_.beta), Real(p_.eta2_factor));
   f.xsph = physics::XSPH{Real(p_.xsph_eps)};
   f.delta = physics::DeltaSPHMolteni2009::make(Real(p_.delta), h, Real(cs_));
+  f.xsph_wall_guard = p_.xsph_wall_guard;
   f.use_delta = p_.density_filter == DensityFilter::delta_sph_molteni2009;
   f.lj = physics::LennardJones::make(Real(p_.lj_D), Real(p_.lj_r0), p_.lj_p1, p_.lj_p2);
   f.grid = grid_;
@@ -259,6 +260,14 @@ void Solver<Dim, Kernel>::apply_shift(double dt) {
     const Real s = sh.factor(sqrt(norm2(g)), h, speed, step);
     for (int d = 0; d < Dim; ++d) pos[d * n + i] += s * g[d];
   });
+}
+
+template <int Dim, class Kernel>
+void Solver<Dim, Kernel>::keep_pressure(double cs_before) {
+  const physics::TaitEOS from = physics::TaitEOS::make(Real(p_.rho0), Real(cs_before), Real(p_.gamma));
+  const physics::TaitEOS to = physics::TaitEOS::make(Real(p_.rho0), Real(cs_), Real(p_.gamma));
+  Real* rho = rho_.data();
+  be::parallel_for(n_active_, [&](std::int64_t i) { rho[i] = to.density_keeping_pressure(rho[i], from); });
 }
 
 template <int Dim, class Kernel>
@@ -350,7 +359,9 @@ Status Solver<Dim, Kernel>::step_once(double dt_cap) {
     if (shift) apply_shift(dt);
   }
   density_filter();
+  const double cs_before = cs_;
   scan_state();
+  if (nonfinite_ == 0 && p_.cs_keep_pressure && cs_ != cs_before) keep_pressure(cs_before);
   if (nonfinite_ > 0) {
     // keep the last good state: u^n is still in the base buffers
     // where: the bad particle of lowest id, at its last good position (u^n, same order)

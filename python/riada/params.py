@@ -25,10 +25,16 @@ class PhysicsParams(BaseModel):
     gamma: float = Field(7.0, ge=1, description="Tait exponent")
     cs_min: float = Field(gt=0, description="lower bound of the sound speed (m/s); paper: 7 for H30, 10 for H60")
     cs_factor: float = Field(10.0, gt=0, description="cs = max(cs_factor * max|v|, cs_min) (paper eq. 7 text)")
+    cs_keep_pressure: bool = Field(
+        False, description="when cs changes between steps, remap the densities so that every pressure is "
+        "unchanged (no pressure jump from a stiffer or softer EOS); off = the paper (docs/theory/eos.md)")
     alpha: float = Field(0.01, ge=0, description="Monaghan (1994) artificial viscosity alpha")
     beta: float = Field(0.0, ge=0, description="Monaghan (1994) quadratic viscosity beta")
     eta2_factor: float = Field(0.01, gt=0, description="eta^2 = eta2_factor * h^2 in mu_ab")
     xsph_eps: float = Field(0.5, ge=0, le=1, description="XSPH epsilon")
+    xsph_wall_guard: bool = Field(
+        False, description="inside the Lennard-Jones range of a wall, drop the part of the XSPH correction that "
+        "points into the wall (docs/theory/xsph.md)")
     gravity: tuple[float, ...] = Field((0.0, 0.0, -9.81), description="gravity vector (m/s^2), 2 or 3 components; in a case file the default follows dim")
     kernel: KernelName = Field("wendland_c2", description="smoothing kernel")
     lj_D: float = Field(5.0, ge=0, description="Lennard-Jones wall strength D (m^2/s^2), paper eq. 6")
@@ -116,6 +122,8 @@ class PhysicsParams(BaseModel):
         p.C_lj, p.C_ac = self.C_lj, self.C_ac
         p.damping = self.damping
         p.tensile_eps = self.tensile_eps
+        p.cs_keep_pressure = self.cs_keep_pressure
+        p.xsph_wall_guard = self.xsph_wall_guard
         p.shifting_A, p.shifting_R, p.shifting_max = self.shifting_A, self.shifting_R, self.shifting_max
         p.shifting_fs = self.shifting_fs if self.shifting_fs is not None else (2.75 if dim == 3 else 1.5)
         p.shifting_isolated = self.shifting_isolated if self.shifting_isolated is not None else (1.0 if dim == 3 else 0.7)

@@ -16,7 +16,7 @@ import pandas as pd
 from riada.io import read_checkpoint
 
 CASES = Path(__file__).resolve().parents[2] / "cases"
-ARGS = ["--threads", "1", "--t-end", "1.5", "--set", "physics.dp=0.02", "--set", "output.checkpoint_interval=0.1",
+ARGS = ["--threads", "1", "--t-end", "2.5", "--set", "physics.dp=0.02", "--set", "output.checkpoint_interval=0.1",
         "--set", "output.interval=0.05"]
 
 
@@ -52,13 +52,13 @@ def test_resume_after_sigkill_is_bit_identical(tmp_path):
     p.wait()
     assert p.returncode == -signal.SIGKILL
     mid, _ = read_checkpoint(killed / "checkpoint.h5")
-    assert 0.0 < mid["t"] < 1.5
+    assert 0.0 < mid["t"] < 2.5
 
     r = subprocess.run(riada("run", case, "--out", killed, *ARGS, "--resume"), capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     a, _ = read_checkpoint(ref / "checkpoint.h5")
     b, _ = read_checkpoint(killed / "checkpoint.h5")
-    assert a["t"] == b["t"] == 1.5 and a["steps"] == b["steps"]
+    assert a["t"] == b["t"] == 2.5 and a["steps"] == b["steps"]
     for k in ("position", "velocity", "density", "crossed_ever"):
         assert np.array_equal(a[k], b[k]), k
     ta, tb = pd.read_csv(ref / "timeseries.csv"), pd.read_csv(killed / "timeseries.csv")
@@ -80,7 +80,8 @@ def test_resume_refuses_a_different_case(tmp_path):
 def test_ctrl_c_writes_a_checkpoint_and_exits_cleanly(tmp_path):
     case = CASES / "dam_break_2d.toml"
     out = tmp_path / "r"
-    p = subprocess.Popen(riada("run", case, "--out", out, *ARGS), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+    long = [a if a != "2.5" else "20" for a in ARGS]  # long enough that SIGINT surely lands mid-run
+    p = subprocess.Popen(riada("run", case, "--out", out, *long), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                          text=True)
     wait_for_time(out, 0.22, p)
     p.send_signal(signal.SIGINT)
@@ -88,6 +89,7 @@ def test_ctrl_c_writes_a_checkpoint_and_exits_cleanly(tmp_path):
     assert p.returncode == 130, stderr
     assert "Traceback" not in stderr and "interrupted" in stderr
     state, _ = read_checkpoint(out / "checkpoint.h5")
-    assert state["t"] >= 0.22
-    r = subprocess.run(riada("run", case, "--out", out, *ARGS, "--resume"), capture_output=True, text=True)
+    assert 0.22 <= state["t"] < 20
+    short = [a if a != "20" else str(round(state["t"] + 0.1, 6)) for a in long]
+    r = subprocess.run(riada("run", case, "--out", out, *short, "--resume"), capture_output=True, text=True)
     assert r.returncode == 0, r.stderr

@@ -20,6 +20,19 @@ def test_tait_round_trip(cs):
     assert math.isclose(T.tait_density(T.tait_pressure(1010.0, rho0, cs, 5.0), rho0, cs, 5.0), 1010.0, rel_tol=1e-5)
 
 
+@pytest.mark.parametrize("cs_from, cs_to", [(20.0, 70.0), (70.0, 20.0), (7.0, 7.0)])
+def test_density_keeping_pressure(cs_from, cs_to):
+    """cs_keep_pressure: the remapped density gives the same pressure under the new cs."""
+    rho0 = 1000.0
+    for rho in np.linspace(995.0, 1010.0, 7):
+        r2 = T.tait_density_keeping_pressure(rho, rho0, cs_from, cs_to, 7.0)
+        p1, p2 = T.tait_pressure(rho, rho0, cs_from, 7.0), T.tait_pressure(r2, rho0, cs_to, 7.0)
+        assert math.isclose(p1, p2, rel_tol=2e-3, abs_tol=0.5), (rho, r2, p1, p2)
+        assert (r2 - rho0) * (rho - rho0) >= 0  # same side of rho0
+    # a tension the softer EOS cannot hold is capped, never a non-positive density
+    assert T.tait_density_keeping_pressure(960.0, rho0, 70.0, 7.0, 7.0) > 0
+
+
 def test_lennard_jones():
     D, r0 = 5.0, 0.0199
     assert T.lj_factor(r0 * 1.001, D, r0, 4, 2) == 0.0

@@ -24,10 +24,12 @@ struct SolverParams {
   double gamma = 7.0;
   double cs_min = 10.0;        // lower bound of the sound speed (m/s)
   double cs_factor = 10.0;     // cs = max(cs_factor * max|v|, cs_min)
+  bool cs_keep_pressure = false;  // when cs changes, remap densities so that p is continuous
   double alpha = 0.01;         // Monaghan alpha
   double beta = 0.0;
   double eta2_factor = 0.01;   // eta^2 = eta2_factor h^2
   double xsph_eps = 0.5;
+  bool xsph_wall_guard = false;  // drop the XSPH correction into a wall inside the LJ range
   double gravity[3] = {0.0, 0.0, -9.81};
   double lj_D = 5.0;
   double lj_r0 = 0.0199;
@@ -121,6 +123,7 @@ class Solver {
   physics::ShiftingLind2012 shifting() const;
   void update_stage(int stage, double dt);
   void density_filter();
+  void keep_pressure(double cs_before);  // cs changed: densities remapped at constant p
   void scan_state();           // max |v|, non-finite count, cs for the next step
   void refresh_diagnostics();
   Status step_once(double dt_cap);

@@ -22,6 +22,15 @@ struct TaitEOS {
     return B * (pow(x, gamma) - Real(1));
   }
   RIADA_HD Real density(Real p) const { return rho0 * pow(p / B + Real(1), Real(1) / gamma); }
+  // The density that keeps this particle's pressure when the stiffness changes from
+  // `from` to this EOS (cs changed between steps): (rho'/rho0)^gamma - 1 =
+  // ((rho/rho0)^gamma - 1) B_from / B. A tension beyond what the new stiffness can
+  // hold is capped at p = -0.99 B (rho' > 0). docs/theory/eos.md.
+  RIADA_HD Real density_keeping_pressure(Real rho, const TaitEOS& from) const {
+    Real y = from.pressure(rho) / B + Real(1);
+    if (y < Real(0.01)) y = Real(0.01);
+    return rho0 * pow(y, Real(1) / gamma);
+  }
 };
 
 }  // namespace riada::physics

@@ -1,0 +1,37 @@
+"""The late-time burst of the 2D dam break (docs/theory/clumping.md): continue the
+default cases/dam_break_2d.toml from its checkpoint at t = 4.2 s in the 0.01 s chunks
+`riada run` uses, and print the energy. With the defaults E goes 73.7 J (4.2 s) ->
+170.1 J (4.28 s); overrides are case keys, e.g. physics.cs_keep_pressure=true.
+
+    python benchmarks/burst_2d.py [key=value ...]
+
+The checkpoint (benchmarks/data/) was made by
+`riada run cases/dam_break_2d.toml --threads 1 --t-end 4.2` (4 min on 1 thread) and is
+reproduced bit for bit by it.
+"""
+import sys
+from pathlib import Path
+
+import riada
+from riada.io import read_checkpoint
+
+
+def main() -> None:
+    extra = sys.argv[1:]
+    case = riada.load_case(Path(__file__).parents[1] / "cases" / "dam_break_2d.toml", extra)
+    sim = riada.Simulation.from_case(case, threads=1)
+    state, _ = read_checkpoint(Path(__file__).parent / "data" / "dam_break_2d_t4.2_checkpoint.h5")
+    sim.set_state(state)
+    print(extra, "from t =", sim.time)
+    for k in range(1, 61):
+        t = round(state["t"] + 0.01 * k, 10)
+        sim.advance(t)
+        d = sim.diagnostics
+        if k % 3 == 0 or d.e_total > 80:
+            print(f"t={t:.2f} E={d.e_total:.1f} ek={d.e_kin:.2f} cs={d.cs:.1f} dt={d.dt:.1e} steps={d.steps}", flush=True)
+        if d.e_total > 120:
+            break
+
+
+if __name__ == "__main__":
+    main()
