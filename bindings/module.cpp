@@ -251,7 +251,6 @@ NB_MODULE(_core, m) {
       .def_rw("damping", &P::damping)
       .def_rw("tensile_eps", &P::tensile_eps)
       .def_rw("cs_keep_pressure", &P::cs_keep_pressure)
-      .def_rw("xsph_wall_guard", &P::xsph_wall_guard)
       .def_rw("shifting_A", &P::shifting_A)
       .def_rw("shifting_R", &P::shifting_R)
       .def_rw("shifting_fs", &P::shifting_fs)

@@ -29,7 +29,6 @@ struct SolverParams {
   double beta = 0.0;
   double eta2_factor = 0.01;   // eta^2 = eta2_factor h^2
   double xsph_eps = 0.5;
-  bool xsph_wall_guard = false;  // drop the XSPH correction into a wall inside the LJ range
   double gravity[3] = {0.0, 0.0, -9.81};
   double lj_D = 5.0;
   double lj_r0 = 0.0199;

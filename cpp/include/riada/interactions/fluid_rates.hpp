@@ -45,7 +45,6 @@ struct FluidRates {
   physics::ArtificialPressureMonaghan2000 tensile;
   physics::ShiftingLind2012 shifting;  // used when out.gradc
   bool use_delta;
-  bool xsph_wall_guard;
   // Wall-crossing check (optional): behind[a] = 1 when the nearest wall particle's
   // normal says a is on the solid side.
   std::uint8_t* behind;
@@ -115,9 +114,6 @@ struct FluidRates {
       }
     });
     if (behind) behind[a] = (nearest < wall.n && dot(ra - wall.r(nearest), wall.nrm(nearest)) < Real(0)) ? 1 : 0;
-
-    // XSPH wall guard: only for a particle inside the LJ range of its nearest wall particle
-    if (xsph_wall_guard && nearest < wall.n && best < lj.r02) xs = physics::XSPH::wall_guard(xs, wall.nrm(nearest));
 
     acc += gravity;
     if (damping > Real(0)) acc -= va * damping;
