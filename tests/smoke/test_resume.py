@@ -81,12 +81,14 @@ def test_ctrl_c_writes_a_checkpoint_and_exits_cleanly(tmp_path):
     case = CASES / "dam_break_2d.toml"
     out = tmp_path / "r"
     long = [a if a != "2.5" else "20" for a in ARGS]  # long enough that SIGINT surely lands mid-run
+    # a shell that started the tests in the background hands its children SIGINT ignored:
+    # give the run the default disposition, as an interactive terminal would
     p = subprocess.Popen(riada("run", case, "--out", out, *long), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                         text=True)
+                         text=True, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     wait_for_time(out, 0.22, p)
     p.send_signal(signal.SIGINT)
     stdout, stderr = p.communicate(timeout=60)
-    assert p.returncode == 130, stderr
+    assert p.returncode == 130, (stdout, stderr)
     assert "Traceback" not in stderr and "interrupted" in stderr
     state, _ = read_checkpoint(out / "checkpoint.h5")
     assert 0.22 <= state["t"] < 20
