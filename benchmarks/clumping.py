@@ -3,6 +3,7 @@ particles have a neighbour closer than 0.5 dp and 0.25 dp at t = 0.5 and 1 s.
 
     python benchmarks/clumping.py                      # defaults
     python benchmarks/clumping.py xsph_eps=0.0 density_filter="'none'"   # PhysicsParams overrides
+    python benchmarks/clumping.py shifting_A=2.0 times="[0.5, 1, 1.5, 2, 2.5, 3.5, 4, 5]"   # a longer run
 """
 import ast
 import sys
@@ -28,14 +29,16 @@ def nearest_neighbour_over_dp(pos: np.ndarray, dp: float) -> np.ndarray:
 
 def main() -> None:
     kw = {k: ast.literal_eval(v) for k, v in (a.split("=", 1) for a in sys.argv[1:])}
+    times = [float(t) for t in kw.pop("times", (0.5, 1.0))]
     sim = riada.setups.lobovsky_dam_break(H=0.3, dp=0.02, **kw)
     e0 = sim.diagnostics.e_pot
     out = []
-    for t in (0.5, 1.0):
-        sim.advance(t)
+    for t in times:
+        d = sim.advance(t)
         nn = nearest_neighbour_over_dp(sim.fields["position"].astype(float), 0.02)
-        out.append(f"t={t:.1f}: <0.5dp {(nn < 0.5).sum()}, <0.25dp {(nn < 0.25).sum()}, min {nn.min():.3f}")
-    print(kw, " | ".join(out), f"E/E0 {sim.diagnostics.e_total / e0:.3f}")
+        out.append(f"t={t:g}: <0.5dp {(nn < 0.5).sum()}, <0.25dp {(nn < 0.25).sum()}, min {nn.min():.3f}, "
+                   f"E/E0 {d.e_total / e0:.3f}, crossed {d.n_crossed_ever}, out {d.n_out}")
+    print(kw, " | ".join(out))
 
 
 if __name__ == "__main__":

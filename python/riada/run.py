@@ -159,7 +159,9 @@ class Runner:
                 self._write_row(wall())
                 self._checkpoint(wall())
             self._info("running", wall(), steps0, t0)
+            advanced = False
             while sim.time < self.t_end * (1 - _EPS):
+                advanced = True
                 target = min(self._next(out.interval), self._next(out.timeseries_interval),
                              self._next(out.checkpoint_interval), self.t_end)
                 sim.advance(target)
@@ -180,9 +182,10 @@ class Runner:
                     raise _Escaped(f"{d.n_out} of {sim.n_fluid} fluid particles have left the domain box by "
                                    f"t = {d.t:.4f} s (limit run.max_out_fraction = {case.run.max_out_fraction}), "
                                    f"e.g. one at {where}")
-            if not self._due(out.interval):
-                self._write_frame()  # the state at t_end
-            self._checkpoint(wall())
+            if advanced or not resume:
+                if not self._due(out.interval):
+                    self._write_frame()  # the state at t_end
+                self._checkpoint(wall())
         except SimulationError as e:
             status, message = "failed", str(e)
         except _Escaped as e:

@@ -75,6 +75,12 @@ def test_resume_refuses_a_different_case(tmp_path):
     r = subprocess.run(riada("run", case, "--out", out, *short, "--set", "physics.alpha=0.5", "--resume"),
                        capture_output=True, text=True)
     assert r.returncode == 2 and "different case" in r.stderr
+    # resuming a finished run to the same t_end changes nothing
+    pvd, series = (out / "particles.pvd").read_text(), (out / "timeseries.csv").read_text()
+    r = subprocess.run(riada("run", case, "--out", out, *short, "--resume"), capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert (out / "particles.pvd").read_text() == pvd
+    assert (out / "timeseries.csv").read_text() == series
 
 
 def test_ctrl_c_writes_a_checkpoint_and_exits_cleanly(tmp_path):
