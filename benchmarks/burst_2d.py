@@ -1,13 +1,14 @@
-"""The late-time burst of the 2D dam break (docs/theory/clumping.md): continue the
-default cases/dam_break_2d.toml from its checkpoint at t = 4.2 s in the 0.01 s chunks
-`riada run` uses, and print the energy. With the defaults E goes 73.7 J (4.2 s) ->
-170.1 J (4.28 s); overrides are case keys, e.g. physics.cs_keep_pressure=true.
+"""The late-time burst of the 2D dam break (docs/theory/clumping.md, xsph.md): continue
+cases/dam_break_2d.toml with the engine's default XSPH (xsph_eps = 0.5; the case file
+itself now sets 0.25) from its checkpoint at t = 4.2 s in the 0.01 s chunks `riada run`
+uses, and print the energy. E goes 73.7 J (4.2 s) -> 170.1 J (4.28 s); overrides are
+case keys, e.g. physics.cs_keep_pressure=true or physics.xsph_eps=0.25.
 
     python benchmarks/burst_2d.py [key=value ...]
 
 The checkpoint (benchmarks/data/) was made by
-`riada run cases/dam_break_2d.toml --threads 1 --t-end 4.2` (4 min on 1 thread) and is
-reproduced bit for bit by it.
+`riada run cases/dam_break_2d.toml --threads 1 --t-end 4.2 --set physics.xsph_eps=0.5`
+(4 min on 1 thread) and is reproduced bit for bit by it.
 """
 import sys
 from pathlib import Path
@@ -17,7 +18,7 @@ from riada.io import read_checkpoint
 
 
 def main() -> None:
-    extra = sys.argv[1:]
+    extra = ["physics.xsph_eps=0.5", *sys.argv[1:]]  # the state was made with it; later keys win
     case = riada.load_case(Path(__file__).parents[1] / "cases" / "dam_break_2d.toml", extra)
     sim = riada.Simulation.from_case(case, threads=1)
     state, _ = read_checkpoint(Path(__file__).parent / "data" / "dam_break_2d_t4.2_checkpoint.h5")
