@@ -48,3 +48,15 @@ def test_every_case_runs_a_few_steps(name):
     d = sim.step(3)
     assert d.steps == 3 and d.n_out == 0 and d.n_behind_wall == 0
     assert np.isfinite(d.e_total)
+
+
+def test_a_solid_box_on_the_tank_floor_leaves_the_floor_to_the_tank():
+    """dam_break_obstacle_3d: the block stands on the floor and spans the width; its
+    faces on the floor and the side walls carry no particles of their own."""
+    p = build_particles(load_case(CASES / "dam_break_obstacle_3d.toml"))
+    n_tank = p.wall_counts[0]
+    box, box_n = p.wall_pos[n_tank:], p.wall_normal[n_tank:]
+    assert len(box) > 0
+    assert box[:, 2].min() > 1e-9  # nothing on the floor plane z = 0
+    assert np.all((box[:, 1] > 1e-9) & (box[:, 1] < 0.16 - 1e-9))  # nor on the side walls (tank snapped to 0.16)
+    assert np.all(box_n[:, 2] >= -1e-9)  # so no normal points down into the floor

@@ -64,10 +64,19 @@ def _stl_walls(w: WallSTL, spacing: float, base: Path, where: str):
     return np.asarray(fine.vertices, float), nrm, mesh
 
 
-def _solid_box_walls(s: SolidBox, spacing: float):
-    """Wall particles on the faces of a solid box, normals pointing out of it."""
+def _solid_box_walls(s: SolidBox, spacing: float, tanks: list[Tank]):
+    """Wall particles on the faces of a solid box, normals pointing out of it. A face
+    (part) that lies on a tank wall is left to the tank: its particles would point out
+    of the box, i.e. into the tank's solid, and confuse the wall-crossing check."""
     pos, nrm = Tank(tuple(s.lo), tuple(s.hi), open_top=False).wall_particles(spacing)
-    return pos, -nrm
+    keep = np.ones(len(pos), bool)
+    for t in tanks:
+        lo, hi = np.asarray(t.lo, float), np.asarray(t.hi, float)
+        inside = np.all((pos >= lo - 1e-9) & (pos <= hi + 1e-9), axis=1)
+        for axis, side in t._faces():
+            plane = (lo if side == 0 else hi)[axis]
+            keep &= ~(inside & (np.abs(pos[:, axis] - plane) <= 1e-9 * (1 + abs(plane))))
+    return pos[keep], -nrm[keep]
 
 
 def build_particles(case: Case) -> Particles:
@@ -99,7 +108,7 @@ def _build(case: Case) -> Particles:
         if isinstance(w, TankWalls):
             pos, nrm = tank_of[i].wall_particles(spacing)
         elif isinstance(w, SolidBox):
-            pos, nrm = _solid_box_walls(w, spacing)
+            pos, nrm = _solid_box_walls(w, spacing, [t for _, t in tanks])
             obstacles.append((np.asarray(w.lo) - 0.5 * dp, np.asarray(w.hi) + 0.5 * dp))
         else:
             pos, nrm, mesh = _stl_walls(w, spacing, base, f"walls[{i}]")
