@@ -251,6 +251,7 @@ NB_MODULE(_core, m) {
       .def_rw("damping", &P::damping)
       .def_rw("tensile_eps", &P::tensile_eps)
       .def_rw("cs_keep_pressure", &P::cs_keep_pressure)
+      .def_rw("xsph_bounded", &P::xsph_bounded)
       .def_rw("shifting_A", &P::shifting_A)
       .def_rw("shifting_R", &P::shifting_R)
       .def_rw("shifting_fs", &P::shifting_fs)

@@ -183,7 +183,7 @@ void Solver<Dim, Kernel>::gather_rates(bool wall_check, bool shift) {
   const Real h = Real(p_.h);
   f.kernel = Kernel::make(h);
   f.visc = physics::Monaghan1994::make(h, Real(p_.beta), Real(p_.eta2_factor));
-  f.xsph = physics::XSPH{Real(p_.xsph_eps)};
+  f.xsph = physics::XSPH{Real(p_.xsph_eps), p_.xsph_bounded};
   f.delta = physics::DeltaSPHMolteni2009::make(Real(p_.delta), h, Real(cs_));
   f.use_delta = p_.density_filter == DensityFilter::delta_sph_molteni2009;
   f.lj = physics::LennardJones::make(Real(p_.lj_D), Real(p_.lj_r0), p_.lj_p1, p_.lj_p2);

@@ -32,6 +32,10 @@ class PhysicsParams(BaseModel):
     beta: float = Field(0.0, ge=0, description="Monaghan (1994) quadratic viscosity beta")
     eta2_factor: float = Field(0.01, gt=0, description="eta^2 = eta2_factor * h^2 in mu_ab")
     xsph_eps: float = Field(0.5, ge=0, le=1, description="XSPH epsilon")
+    xsph_bounded: bool = Field(
+        False, description="bound XSPH so that a particle's own velocity keeps at least 1 - xsph_eps of its "
+        "motion next to clumped neighbours (the correction divided by sum (m/rhobar) W where that exceeds 1); "
+        "off = the paper (docs/theory/xsph.md)")
     gravity: tuple[float, ...] = Field((0.0, 0.0, -9.81), description="gravity vector (m/s^2), 2 or 3 components; in a case file the default follows dim")
     kernel: KernelName = Field("wendland_c2", description="smoothing kernel")
     lj_D: float = Field(5.0, ge=0, description="Lennard-Jones wall strength D (m^2/s^2), paper eq. 6")
@@ -120,6 +124,7 @@ class PhysicsParams(BaseModel):
         p.damping = self.damping
         p.tensile_eps = self.tensile_eps
         p.cs_keep_pressure = self.cs_keep_pressure
+        p.xsph_bounded = self.xsph_bounded
         p.shifting_A, p.shifting_R, p.shifting_max = self.shifting_A, self.shifting_R, self.shifting_max
         p.shifting_fs = self.shifting_fs if self.shifting_fs is not None else (2.75 if dim == 3 else 1.5)
         p.shifting_isolated = self.shifting_isolated if self.shifting_isolated is not None else (1.0 if dim == 3 else 0.7)

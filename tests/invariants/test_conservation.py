@@ -141,3 +141,32 @@ def test_shifting_leaves_a_regular_lattice_alone():
     core = np.all((pos > 3 * dp) & (pos < 7 * dp), axis=1)
     assert core.sum() > 0
     assert np.abs(end[2.0][core] - end[0.0][core]).max() < 0.01 * dp
+
+
+@pytest.mark.parametrize("bounded", [False, True])
+def test_xsph_bound_keeps_a_clumped_particles_own_velocity(bounded):
+    """Four neighbours squeezed onto particle a: S = sum_b (m/rhobar) W_ab exceeds 1, and
+    plain XSPH leaves a only 1 - eps S of its own velocity; bounded XSPH keeps 1 - eps."""
+    dp, eps = 0.02, 0.5
+    pos = riada.geometry.fill_box([0.0] * 3, [8 * dp] * 3, dp)
+    a = int(np.argmin(np.linalg.norm(pos - pos.mean(axis=0), axis=1)))
+    others = np.argsort(np.linalg.norm(pos - pos[a], axis=1))[1:5]
+    rng = np.random.default_rng(1)
+    pos[others] = pos[a] + rng.uniform(-0.03, 0.03, (4, 3)) * dp
+    vel = np.zeros_like(pos)
+    vel[a] = [1.0, 0.0, 0.0]
+    params = PhysicsParams(dp=dp, cs_min=10.0, gravity=(0.0, 0.0, 0.0), density_filter="none", xsph_eps=eps,
+                           xsph_bounded=bounded)
+    empty = np.zeros((0, 3))
+    sim = Simulation(pos, empty, empty, params, fluid_vel=vel, threads=1)
+    s = sim._solver
+    s.evaluate_rates()
+    i = int(np.where(s.id() == a)[0][0])
+    own = float(s.drdt()[0, i])  # others at rest: dr_a/dt = own weight * v_a
+    kern = riada._core.testing.kernel_w
+    r = np.linalg.norm(pos - pos[a], axis=1)
+    r = r[(r > 0) & (r < 2 * 1.3 * dp)]
+    S = float(np.sum(dp**3 * kern("wendland_c2", 3, r, 1.3 * dp)))  # rhobar = rho0 here
+    assert S > 1.3
+    expected = 1 - eps if bounded else 1 - eps * S
+    assert own == pytest.approx(expected, abs=0.02)

@@ -63,6 +63,7 @@ struct FluidRates {
     Real cont = Real(0), diff = Real(0);
     Vec<Dim> acc = Vec<Dim>::zero();
     Vec<Dim> xs = Vec<Dim>::zero();
+    Real xs_S = Real(0);  // sum_b (m/rhobar) W_ab, for the XSPH bound
     Vec<Dim> D = Vec<Dim>::zero();
     Vec<Dim> gradc = Vec<Dim>::zero();
     Real divr = Real(0);
@@ -90,6 +91,7 @@ struct FluidRates {
         const Real R = tensile.eps > Real(0) ? tensile.term(P_a, P_b, w) : Real(0);
         acc -= rab * (mass * (P_a + P_b + R + pi) * F);
         xs -= vab * xsph.weight(mass, rhobar, w);  // v_ba = -v_ab
+        xs_S += mass / rhobar * w;
         if (want_shift) {
           const Real V_b = mass / rho_b;
           gradc += rab * (shifting.weight(V_b, w) * F);
@@ -118,7 +120,7 @@ struct FluidRates {
     acc += gravity;
     if (damping > Real(0)) acc -= va * damping;
     particles::store<Dim>(out.dvdt, out.n, a, acc);
-    particles::store<Dim>(out.drdt, out.n, a, va + xs);
+    particles::store<Dim>(out.drdt, out.n, a, va + xs * xsph.scale(xs_S));
     out.drho[a] = cont + diff;
     if (out.dudt) out.dudt[a] = P_a * cont;
     if (want_shift) {
