@@ -1,13 +1,13 @@
 """The late-time burst of the 2D dam break (docs/theory/clumping.md, xsph.md): continue
-cases/dam_break_2d.toml with the engine's default XSPH (xsph_eps = 0.5; the case file
-itself now sets 0.25) from its checkpoint at t = 4.2 s in the 0.01 s chunks `riada run`
-uses, and print the energy. E goes 73.7 J (4.2 s) -> 170.1 J (4.28 s); overrides are
-case keys, e.g. physics.cs_keep_pressure=true or physics.xsph_eps=0.25.
+cases/dam_break_2d.toml with the paper's plain XSPH (xsph_eps = 0.5, xsph_bounded =
+false, as the state was made) from its checkpoint at t = 4.2 s in the 0.01 s chunks
+`riada run` uses, and print the energy. E goes 73.7 J (4.2 s) -> 170.1 J (4.28 s);
+overrides are case keys, e.g. physics.xsph_bounded=true (riada's default: no burst).
 
     python benchmarks/burst_2d.py [key=value ...]
 
 The checkpoint (benchmarks/data/) was made by
-`riada run cases/dam_break_2d.toml --threads 1 --t-end 4.2 --set physics.xsph_eps=0.5`
+`riada run cases/dam_break_2d.toml --threads 1 --t-end 4.2 --set physics.xsph_bounded=false`
 (4 min on 1 thread) and is reproduced bit for bit by it.
 """
 import sys
@@ -18,7 +18,7 @@ from riada.io import read_checkpoint
 
 
 def main() -> None:
-    extra = ["physics.xsph_eps=0.5", *sys.argv[1:]]  # the state was made with it; later keys win
+    extra = ["physics.xsph_eps=0.5", "physics.xsph_bounded=false", *sys.argv[1:]]  # as the state was made
     case = riada.load_case(Path(__file__).parents[1] / "cases" / "dam_break_2d.toml", extra)
     sim = riada.Simulation.from_case(case, threads=1)
     state, _ = read_checkpoint(Path(__file__).parent / "data" / "dam_break_2d_t4.2_checkpoint.h5")

@@ -33,9 +33,10 @@ class PhysicsParams(BaseModel):
     eta2_factor: float = Field(0.01, gt=0, description="eta^2 = eta2_factor * h^2 in mu_ab")
     xsph_eps: float = Field(0.5, ge=0, le=1, description="XSPH epsilon")
     xsph_bounded: bool = Field(
-        False, description="bound XSPH so that a particle's own velocity keeps at least 1 - xsph_eps of its "
-        "motion next to clumped neighbours (the correction divided by sum (m/rhobar) W where that exceeds 1); "
-        "off = the paper (docs/theory/xsph.md)")
+        True, description="bound XSPH so that a particle's own velocity keeps at least 1 - xsph_eps of its "
+        "motion next to clumped neighbours (the correction divided by sum (m/rhobar) W where that exceeds 1; "
+        "nothing changes where the kernel sum is regular); riada's addition against phantom velocities and "
+        "the wall bursts they set off, False = the paper (docs/theory/xsph.md)")
     gravity: tuple[float, ...] = Field((0.0, 0.0, -9.81), description="gravity vector (m/s^2), 2 or 3 components; in a case file the default follows dim")
     kernel: KernelName = Field("wendland_c2", description="smoothing kernel")
     lj_D: float = Field(5.0, ge=0, description="Lennard-Jones wall strength D (m^2/s^2), paper eq. 6")

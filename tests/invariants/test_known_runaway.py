@@ -2,7 +2,9 @@
 the engine used to run away: one clumped bulk particle flipped its velocity each
 step with growing amplitude, cs = 10 max|v| followed it, and the run stopped with a
 time-step collapse at t = 2.82 s. The local acoustic time-step limit (C_ac,
-docs/theory/time_step.md) cures it; with C_ac = 0 (the paper's time step) it comes back."""
+docs/theory/time_step.md) cures it. With the paper's time step (C_ac = 0) it comes
+back: with the paper's XSPH as a collapse, with bounded XSPH (xsph.md) more slowly
+(max|v| 7.4 m/s, cs 74 m/s 0.05 s later) - bounded XSPH is no substitute for C_ac."""
 
 from pathlib import Path
 
@@ -28,6 +30,11 @@ def test_recorded_state_runs_on_without_blow_up():
 
 
 @pytest.mark.slow
-def test_recorded_state_runs_away_with_the_papers_time_step():
+def test_recorded_state_still_runs_away_with_bounded_xsph_and_the_papers_time_step():
+    assert run_from_recorded_state(C_ac=0.0).max_v > 2 * np.sqrt(9.81 * 0.3)
+
+
+@pytest.mark.slow
+def test_recorded_state_runs_away_with_the_papers_time_step_and_xsph():
     with pytest.raises(riada.SimulationError, match="time step collapsed"):
-        run_from_recorded_state(C_ac=0.0)
+        run_from_recorded_state(C_ac=0.0, xsph_bounded=False)

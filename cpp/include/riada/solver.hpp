@@ -29,7 +29,7 @@ struct SolverParams {
   double beta = 0.0;
   double eta2_factor = 0.01;   // eta^2 = eta2_factor h^2
   double xsph_eps = 0.5;
-  bool xsph_bounded = false;   // own-velocity weight kept >= 1 - eps next to clumps (xsph.md)
+  bool xsph_bounded = true;    // own-velocity weight kept >= 1 - eps next to clumps (xsph.md); false = paper
   double gravity[3] = {0.0, 0.0, -9.81};
   double lj_D = 5.0;
   double lj_r0 = 0.0199;

@@ -2,7 +2,7 @@
 
 ``riada`` is riada's own defaults (`PhysicsParams`). ``paper`` reproduces the
 reference paper's settings: alpha = 0.01, Lennard-Jones walls D = 5, p1 = 4, p2 = 2,
-r0 = dp - 0.1 mm, the sigma clip on, C_cv = 1.5, C_f = 0.3, and none of riada's
+r0 = dp - 0.1 mm, the sigma clip on, C_cv = 1.5, C_f = 0.3, plain XSPH and none of riada's
 additional time-step limits (C_lj = C_ac = 0). The paper's C_cv = 1.5 is unstable in
 riada's still-water test (docs/theory/time_step.md): the preset is there to compare
 against the paper, not as a recommendation. A key the case sets itself always wins.
@@ -21,6 +21,7 @@ PRESETS: dict[str, dict] = {
         "lj_r0": None,  # dp - 0.1 mm
         "density_filter": "sigma_clip",
         "xsph_eps": 0.5,
+        "xsph_bounded": False,
         "C_cv": 1.5,
         "C_f": 0.3,
         "C_lj": 0.0,
