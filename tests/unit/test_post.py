@@ -1,0 +1,64 @@
+"""riada.post on synthetic data: the wave-front definition and the impact counter
+(hysteresis, chatter, sub-threshold pulses, merging of close rises)."""
+
+import numpy as np
+import pytest
+
+from riada.post import count_impacts, front_position, impact_times
+
+
+def pulses(t, centres, height=10.0, width=0.05):
+    return sum(height * np.exp(-0.5 * ((t - c) / width) ** 2) for c in centres)
+
+
+def test_counts_separate_pulses():
+    t = np.linspace(0, 10, 5001)
+    s = pulses(t, [1, 2.5, 4, 6, 8.5])
+    assert count_impacts(t, s, high=5.0) == 5
+    assert impact_times(t, s, high=5.0) == pytest.approx([1, 2.5, 4, 6, 8.5], abs=0.1)
+
+
+def test_chatter_around_the_threshold_counts_once():
+    t = np.linspace(0, 2, 4001)
+    rng = np.random.default_rng(0)
+    s = pulses(t, [1.0], width=0.2) + rng.normal(0, 0.5, t.size)  # noisy: crosses high many times on each flank
+    plain = int(np.sum((s[1:] > 5.0) & (s[:-1] <= 5.0)))
+    assert plain > 3  # a bare threshold would count several impacts
+    assert count_impacts(t, s, high=5.0, low=1.0) == 1
+
+
+def test_a_pulse_below_high_does_not_count():
+    t = np.linspace(0, 3, 3001)
+    s = pulses(t, [1.0]) + pulses(t, [2.0], height=4.0)
+    assert count_impacts(t, s, high=5.0) == 1
+
+
+def test_min_gap_merges_a_quick_second_rise():
+    t = np.linspace(0, 3, 30001)
+    s = pulses(t, [1.0, 1.25], width=0.03)
+    assert count_impacts(t, s, high=5.0) == 2
+    assert count_impacts(t, s, high=5.0, min_gap=0.5) == 1
+
+
+def test_bad_arguments():
+    t = np.linspace(0, 1, 11)
+    with pytest.raises(ValueError, match="low"):
+        count_impacts(t, t, high=1.0, low=2.0)
+    with pytest.raises(ValueError, match="non-decreasing"):
+        count_impacts(t[::-1], t, high=1.0)
+    with pytest.raises(ValueError, match="one length"):
+        count_impacts(t, t[:-1], high=1.0)
+
+
+def test_front_skips_spray_and_ignores_particles_off_the_floor():
+    dp = 0.01
+    x, z = np.meshgrid(np.arange(0, 0.8, dp), np.arange(0, 0.05, dp), indexing="ij")
+    body = np.stack([x.ravel(), z.ravel()], axis=1)           # surge tip at x = 0.79
+    spray = np.array([[1.2, 0.01], [1.1, 0.02]])              # two droplets ahead, on the floor
+    jet = np.array([[1.5, 0.4]])                              # high up: not on the floor band
+    pos = np.concatenate([body, spray, jet])
+    assert front_position(pos, dp) == pytest.approx(0.79)
+    assert front_position(pos, dp, skip=0) == pytest.approx(1.2)
+    pos3 = np.insert(pos, 1, 0.05, axis=1)                    # the same in 3D (x, y, z)
+    assert front_position(pos3, dp) == pytest.approx(0.79)
+    assert np.isnan(front_position(pos[pos[:, -1] > 0.3], dp))
