@@ -3,7 +3,6 @@ uninterrupted run bit for bit (CPU backend, same thread count), and the time ser
 and snapshot series are those of the uninterrupted run (issue 3). Ctrl-C writes a
 checkpoint and exits cleanly."""
 
-import os
 import signal
 import subprocess
 import sys

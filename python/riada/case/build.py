@@ -19,7 +19,7 @@ from scipy.spatial import cKDTree
 from ..geometry import Tank, fill_box, hydrostatic_density
 from ..simulation import default_domain
 from .load import CaseError
-from .schema import Case, FluidBox, FluidSTL, SolidBox, TankWalls, WallSTL
+from .schema import Case, FluidBox, SolidBox, TankWalls, WallSTL
 
 
 @dataclass
