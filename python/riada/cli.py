@@ -26,12 +26,17 @@ EXIT = {"finished": 0, "failed": 1, "escaped": 1, "interrupted": 130}
 SetOpt = Annotated[Optional[list[str]], typer.Option("--set", help="override a case key, e.g. --set physics.alpha=0.02")]
 
 
+def _fail(problem) -> None:
+    """A case problem: one paragraph on stderr, exit code 2, no traceback."""
+    err.print(f"[bold red]error:[/] {escape(str(problem))}", highlight=False)
+    raise typer.Exit(2)
+
+
 def _load(case: Path, overrides):
     try:
         return load_case(case, overrides)
     except CaseError as e:
-        err.print(f"[bold red]error:[/] {escape(str(e))}", highlight=False, soft_wrap=True)
-        raise typer.Exit(2) from None
+        _fail(e)
 
 
 def _build(c, threads):
@@ -40,8 +45,7 @@ def _build(c, threads):
     try:
         return Simulation.from_case(c, threads=threads)
     except CaseError as e:
-        err.print(f"[bold red]error:[/] {escape(str(e))}", highlight=False, soft_wrap=True)
-        raise typer.Exit(2) from None
+        _fail(e)
 
 
 class _Reporter:
@@ -93,9 +97,8 @@ def run(case: Annotated[Path, typer.Argument(help="case file (TOML)")],
     from .io import RunDir
 
     if not resume and RunDir(folder).holds_a_run():
-        err.print(f"[bold red]error:[/] {folder} already holds a run: pass --resume to continue it, or choose "
-                  "another --out (nothing was written)", highlight=False)
-        raise typer.Exit(2)
+        _fail(f"{folder} already holds a run: pass --resume to continue it, or choose another --out "
+              "(nothing was written)")
     sim = _build(c, threads)
     d = sim.diagnostics
     out.print(f"riada {__version__}: {c.name} ({c.dim}D), {sim.n_fluid} fluid + {d.n_boundary} wall particles, "
@@ -106,8 +109,7 @@ def run(case: Annotated[Path, typer.Argument(help="case file (TOML)")],
         with _Reporter(out) as rep:
             info = sim.run(folder, t_end=t_end, resume=resume, callback=rep)
     except CaseError as e:
-        err.print(f"[bold red]error:[/] {escape(str(e))}", highlight=False, soft_wrap=True)
-        raise typer.Exit(2) from None
+        _fail(e)
     seg = info["this_segment"]
     rate = seg["particle_steps_per_s"] or 0.0
     msg = (f"{info['status']} at t = {info['t']:.6g} s: {info['steps']} steps, {info['wall_s']:.1f} s wall in all "
@@ -129,8 +131,7 @@ def check(case: Annotated[Path, typer.Argument(help="case file (TOML)")], set_: 
     try:
         p = build_particles(c)
     except CaseError as e:
-        err.print(f"[bold red]error:[/] {escape(str(e))}", highlight=False, soft_wrap=True)
-        raise typer.Exit(2) from None
+        _fail(e)
     t = Table(title=f"{c.name}: valid ({c.dim}D, dp = {c.physics.dp} m, preset {c.preset})")
     t.add_column("item")
     t.add_column("particles", justify="right")
