@@ -67,6 +67,10 @@ nb::dict diagnostics_dict(const riada::Diagnostics& d) {
   r["n_out"] = d.n_out;
   r["n_behind_wall"] = d.n_behind_wall;
   r["n_crossed_ever"] = d.n_crossed_ever;
+  r["vort_mean"] = d.vort_mean;
+  r["vort_max"] = d.vort_max;
+  r["e_injected"] = d.e_injected;
+  r["wall_load"] = std::vector<double>(d.wall_load, d.wall_load + 6);
   r["status"] = static_cast<int>(d.status);
   r["message"] = d.message;
   return r;
@@ -120,6 +124,28 @@ void bind_solver(nb::module_& m, const char* name) {
       .def("dudt", [view1](S& s) -> nb::object {
         if (!s.dudt()) return nb::none();
         return nb::cast(view1(s, s.dudt()));
+      })
+      .def("vorticity", [view1](S& s) -> nb::object {
+        if (!s.vorticity()) return nb::none();
+        return nb::cast(view1(s, s.vorticity()));
+      })
+      .def_prop_ro("injected_energy", &S::injected_energy)
+      .def("set_injected_energy", &S::set_injected_energy, "e"_a)
+      .def(
+          "set_probes",
+          [](S& s, InReal2 pts, double interval, double S_min) { s.set_probes(soa(pts, Dim, "probe points"), interval, S_min); },
+          "points"_a, "interval"_a, "S_min"_a)
+      .def_prop_ro("n_probes", &S::n_probes)
+      .def("probe_now", [](S& s) {
+        auto p = s.probe_now();
+        const size_t n = p.size();
+        return to_numpy(std::move(p), {n});
+      })
+      .def("take_probe_samples", [](S& s) {
+        auto p = s.take_probe_samples();
+        const size_t cols = s.n_probes() + 1;
+        const size_t rows = p.size() / cols;
+        return to_numpy(std::move(p), {rows, cols});
       })
       .def("id", [](S& s) { return Array1<Index>(s.id(), {static_cast<size_t>(s.n_fluid())}, nb::find(&s)); })
       .def("crossed_ever", [](S& s) {
@@ -217,6 +243,13 @@ NB_MODULE(_core, m) {
       .value("none", riada::DensityFilter::none)
       .value("sigma_clip", riada::DensityFilter::sigma_clip)
       .value("delta_sph_molteni2009", riada::DensityFilter::delta_sph_molteni2009);
+  nb::enum_<riada::Viscosity>(m, "Viscosity")
+      .value("constant", riada::Viscosity::constant)
+      .value("alpha_vor", riada::Viscosity::alpha_vor);
+  nb::enum_<riada::CorrectionKind>(m, "CorrectionKind")
+      .value("none", riada::CorrectionKind::none)
+      .value("paper", riada::CorrectionKind::paper)
+      .value("energy", riada::CorrectionKind::energy);
   nb::enum_<riada::Status>(m, "Status")
       .value("ok", riada::Status::ok)
       .value("non_finite", riada::Status::non_finite)
@@ -258,6 +291,15 @@ NB_MODULE(_core, m) {
       .def_rw("shifting_isolated", &P::shifting_isolated)
       .def_rw("shifting_max", &P::shifting_max)
       .def_rw("compute_dudt", &P::compute_dudt)
+      .def_rw("viscosity", &P::viscosity)
+      .def_rw("vor_c_min", &P::vor_c_min)
+      .def_rw("vor_c_max", &P::vor_c_max)
+      .def_rw("vor_exponent", &P::vor_exponent)
+      .def_rw("vor_alpha_low", &P::vor_alpha_low)
+      .def_rw("vor_slope", &P::vor_slope)
+      .def_rw("correction", &P::correction)
+      .def_rw("correction_coef", &P::correction_coef)
+      .def_rw("correction_v_floor", &P::correction_v_floor)
       .def_prop_rw(
           "gravity", [](P& p) { return std::vector<double>(p.gravity, p.gravity + 3); },
           [](P& p, std::vector<double> v) {
@@ -304,6 +346,17 @@ NB_MODULE(_core, m) {
   });
   t.def("time_step", &riada::integrators::time_step, "h"_a, "cs"_a, "alpha_max"_a, "max_acc"_a, "C_cv"_a, "C_f"_a,
         "max_local_rate2"_a = 0.0);
+  t.def("alpha_vor", [](double omega, double dp, double c_min, double c_max, double exponent, double alpha_low,
+                        double slope) {
+    return double(riada::physics::AlphaVorLopez2010::make(dp, c_min, c_max, exponent, alpha_low, slope).alpha(Real(omega)));
+  }, "omega"_a, "dp"_a, "c_min"_a = 0.02, "c_max"_a = 0.03, "exponent"_a = -1.7, "alpha_low"_a = 0.001, "slope"_a = 3.0);
+  t.def("ucorr_factor", [](const std::string& kind, double coef, double speed, double dudt, double dt, double rho) {
+    riada::physics::CorrectionKind k = riada::physics::CorrectionKind::none;
+    if (kind == "paper") k = riada::physics::CorrectionKind::paper;
+    else if (kind == "energy") k = riada::physics::CorrectionKind::energy;
+    else if (kind != "none") throw std::invalid_argument("kind: none, paper or energy");
+    return double(riada::physics::ThermoCorrection{k, Real(coef), Real(1e-6)}.factor(Real(speed), Real(dudt), Real(dt), Real(rho)));
+  }, "kind"_a, "coef"_a, "speed"_a, "dudt"_a, "dt"_a, "rho"_a);
   t.def("lj_stiffness", [](double r, double D, double r0, int p1, int p2) {
     return double(riada::physics::LennardJones::make(Real(D), Real(r0), p1, p2).stiffness(Real(r * r)));
   });

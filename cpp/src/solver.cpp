@@ -11,6 +11,9 @@
 #include "riada/integrators/time_step.hpp"
 #include "riada/integrators/tvd_rk3_shu_osher1988.hpp"
 #include "riada/interactions/fluid_rates.hpp"
+#include "riada/interactions/probe.hpp"
+#include "riada/interactions/wall_loads.hpp"
+#include "riada/physics/alpha_vor.hpp"
 #include "riada/physics/eos.hpp"
 #include "riada/variants.hpp"
 
@@ -51,6 +54,9 @@ Solver<Dim, Kernel>::Solver(const SolverParams& p, std::vector<Real> fluid_pos, 
   require(p.C_cv > 0 && p.C_f > 0, "C_cv and C_f must be positive");
   require(p.lj_r0 > 0 && p.lj_r0 <= 2 * p.h, "lj_r0 must lie in (0, 2h]");
   require(p.cell_factor >= 1.0, "cell_factor must be >= 1 (cells no smaller than 2h)");
+  require(p.correction_coef >= 0 && p.correction_v_floor >= 0, "correction_coef and correction_v_floor must be >= 0");
+  require(p.vor_c_max >= p.vor_c_min && p.vor_c_min >= 0 && p.vor_alpha_low >= 0 && p.vor_slope >= 0,
+          "alpha_vor: need 0 <= c_min <= c_max, alpha_low >= 0 and slope >= 0");
   for (int d = 0; d < Dim; ++d)
     require(p.domain_hi[d] > p.domain_lo[d], "domain_hi must exceed domain_lo on every axis");
   require(fluid_pos.size() % Dim == 0, "fluid positions: size is not a multiple of dim");
@@ -78,7 +84,7 @@ Solver<Dim, Kernel>::Solver(const SolverParams& p, std::vector<Real> fluid_pos, 
   drho_.resize(n_);
   prho2_.resize(n_);
   omega2_.resize(n_);
-  if (p.compute_dudt) dudt_.resize(n_);
+  ensure_buffers();
   key_.resize(n_);
   perm_.resize(n_);
   slot_.resize(n_);
@@ -134,8 +140,10 @@ template <int Dim, class Kernel>
 void Solver<Dim, Kernel>::set_params(const SolverParams& p) {
   require(p.dp == p_.dp && p.h == p_.h && p.rho0 == p_.rho0 && p.gamma == p_.gamma,
           "set_params: dp, h, rho0 and gamma are fixed for the life of a solver");
-  require(p.cell_factor == p_.cell_factor && p.compute_dudt == p_.compute_dudt,
-          "set_params: cell_factor and compute_dudt are fixed for the life of a solver");
+  require(p.cell_factor == p_.cell_factor, "set_params: cell_factor is fixed for the life of a solver");
+  require(p.correction_coef >= 0 && p.correction_v_floor >= 0, "correction_coef and correction_v_floor must be >= 0");
+  require(p.vor_c_max >= p.vor_c_min && p.vor_c_min >= 0 && p.vor_alpha_low >= 0 && p.vor_slope >= 0,
+          "alpha_vor: need 0 <= c_min <= c_max, alpha_low >= 0 and slope >= 0");
   for (int d = 0; d < 3; ++d)
     require(p.domain_lo[d] == p_.domain_lo[d] && p.domain_hi[d] == p_.domain_hi[d],
             "set_params: the domain box is fixed for the life of a solver");
@@ -145,7 +153,18 @@ void Solver<Dim, Kernel>::set_params(const SolverParams& p) {
   require(p.shifting_A >= 0 && p.shifting_R >= 0 && p.shifting_max >= 0, "shifting_A, shifting_R and shifting_max must be >= 0");
   require(p.lj_r0 > 0 && p.lj_r0 <= 2 * p.h, "lj_r0 must lie in (0, 2h]");
   p_ = p;
+  ensure_buffers();
   scan_state();
+}
+
+template <int Dim, class Kernel>
+void Solver<Dim, Kernel>::ensure_buffers() {
+  // allocated when a model first needs them; vorticity starts at 0 (a fluid at rest)
+  if ((p_.compute_dudt || p_.correction != CorrectionKind::none) && dudt_.empty()) dudt_.assign(n_, Real(0));
+  if (p_.viscosity == Viscosity::alpha_vor && vort_.empty()) {
+    vort_.assign(n_, Real(0));
+    alpha_.assign(n_, Real(0));
+  }
 }
 
 template <int Dim, class Kernel>
@@ -166,19 +185,41 @@ void Solver<Dim, Kernel>::sort_fluid() {
   permute(vel0_, perm_, n_, scratch_);
   permute(rho0_, perm_, n_, scratch_);
   permute(id_, perm_, n_, iscratch_);
+  permute(vort_, perm_, n_, scratch_);
   n_active_ = cell_start_[grid_.ncells];
 }
 
 template <int Dim, class Kernel>
-void Solver<Dim, Kernel>::compute_prho2() {
+void Solver<Dim, Kernel>::compute_stage_fields() {
   const physics::TaitEOS eos = physics::TaitEOS::make(Real(p_.rho0), Real(cs_), Real(p_.gamma));
   const Real* rho = rho_.data();
   Real* out = prho2_.data();
   be::parallel_for(n_active_, [&](std::int64_t i) { out[i] = eos.pressure(rho[i]) / (rho[i] * rho[i]); });
+  alpha_max_ = p_.alpha;
+  if (p_.viscosity == Viscosity::alpha_vor) {
+    // alpha of this stage from the vorticity of the previous gather (one stage behind:
+    // the pair alpha needs alpha_b of every neighbour before the pass starts)
+    const physics::AlphaVorLopez2010 law = alpha_vor();
+    const Real* w = vort_.data();
+    Real* al = alpha_.data();
+    alpha_max_ = be::reduce(
+        n_active_, 0.0,
+        [&](std::int64_t i) {
+          al[i] = law.alpha(w[i]);
+          return double(al[i]);
+        },
+        [](double x, double y) { return x > y ? x : y; });
+  }
 }
 
 template <int Dim, class Kernel>
-void Solver<Dim, Kernel>::gather_rates(bool wall_check, bool shift) {
+physics::AlphaVorLopez2010 Solver<Dim, Kernel>::alpha_vor() const {
+  return physics::AlphaVorLopez2010::make(p_.dp, p_.vor_c_min, p_.vor_c_max, p_.vor_exponent, p_.vor_alpha_low,
+                                          p_.vor_slope);
+}
+
+template <int Dim, class Kernel>
+void Solver<Dim, Kernel>::gather_rates(bool wall_check, bool shift, bool vort) {
   interactions::FluidRates<Dim, Kernel> f;
   const Real h = Real(p_.h);
   f.kernel = Kernel::make(h);
@@ -190,12 +231,14 @@ void Solver<Dim, Kernel>::gather_rates(bool wall_check, bool shift) {
   f.grid = grid_;
   f.cell_start = cell_start_.data();
   f.bcell_start = bcell_start_.data();
-  f.fluid = particles::FluidView<Dim>{pos_.data(), vel_.data(), rho_.data(), prho2_.data(), nullptr, n_};
+  f.fluid = particles::FluidView<Dim>{pos_.data(), vel_.data(), rho_.data(), prho2_.data(),
+                                    alpha_.empty() ? nullptr : alpha_.data(), n_};
   f.wall = particles::BoundaryView<Dim>{wpos_.data(), wnrm_.data(), nb_};
   f.out = particles::RatesView<Dim>{drdt_.data(), dvdt_.data(), drho_.data(),
                                     dudt_.empty() ? nullptr : dudt_.data(),
                                     wall_check && (p_.C_lj > 0 || p_.C_ac > 0) ? omega2_.data() : nullptr,
-                                    shift ? gradc_.data() : nullptr, n_};
+                                    shift ? gradc_.data() : nullptr,
+                                    vort && !vort_.empty() ? vort_.data() : nullptr, n_};
   for (int d = 0; d < Dim; ++d) f.gravity[d] = Real(p_.gravity[d]);
   f.mass = Real(mass_);
   f.cs = Real(cs_);
@@ -217,6 +260,7 @@ void Solver<Dim, Kernel>::gather_rates(bool wall_check, bool shift) {
     for (int d = 0; d < Dim; ++d) drdt_[d * n_ + i] = dvdt_[d * n_ + i] = Real(0);
     drho_[i] = Real(0);
     if (!dudt_.empty()) dudt_[i] = Real(0);
+    if (vort && !vort_.empty()) vort_[i] = Real(0);
     behind_[i] = 0;
   }
 }
@@ -259,6 +303,77 @@ void Solver<Dim, Kernel>::apply_shift(double dt) {
     const Real s = sh.factor(sqrt(norm2(g)), h, speed, step);
     for (int d = 0; d < Dim; ++d) pos[d * n + i] += s * g[d];
   });
+}
+
+template <int Dim, class Kernel>
+void Solver<Dim, Kernel>::apply_correction(double dt) {
+  // after the RK3 update, with du/dt of the last stage's gather (same particle order)
+  const physics::ThermoCorrection tc{p_.correction, Real(p_.correction_coef), Real(p_.correction_v_floor)};
+  const Real step = Real(dt);
+  const Index n = n_;
+  const double m = mass_;
+  Real* vel = vel_.data();
+  const Real *rho = rho_.data(), *dudt = dudt_.data();
+  delta_e_ += be::reduce(
+      n_active_, 0.0,
+      [&](std::int64_t i) {
+        Vec<Dim> v = particles::load<Dim>(vel, n, static_cast<Index>(i));
+        const Real v2 = norm2(v);
+        const Real f = tc.factor(sqrt(v2), dudt[i], step, rho[i]);
+        if (f == Real(1)) return 0.0;
+        v *= f;
+        particles::store<Dim>(vel, n, static_cast<Index>(i), v);
+        return 0.5 * m * (double(norm2(v)) - double(v2));
+      },
+      [](double x, double y) { return x + y; });
+}
+
+template <int Dim, class Kernel>
+void Solver<Dim, Kernel>::set_probes(std::vector<Real> points, double interval, double S_min) {
+  require(points.size() % Dim == 0, "probe points: size is not a multiple of dim");
+  require(interval >= 0 && S_min >= 0, "probe interval and S_min must be >= 0");
+  probe_pts_ = std::move(points);
+  n_probe_ = probe_pts_.size() / Dim;
+  probe_interval_ = interval;
+  probe_S_min_ = S_min;
+  // first sample at the first multiple of the interval at or after now
+  probe_next_ = interval > 0 ? std::ceil(t_ / interval - 1e-9) * interval : t_;
+  probe_samples_.clear();
+}
+
+template <int Dim, class Kernel>
+std::vector<double> Solver<Dim, Kernel>::probe_now() {
+  sort_fluid();  // cell lists of this state (a stable re-sort of sorted data changes nothing)
+  interactions::PressureProbe<Dim, Kernel> pr;
+  pr.kernel = Kernel::make(Real(p_.h));
+  pr.eos = physics::TaitEOS::make(Real(p_.rho0), Real(cs_), Real(p_.gamma));
+  pr.grid = grid_;
+  pr.cell_start = cell_start_.data();
+  pr.fluid = particles::FluidView<Dim>{pos_.data(), vel_.data(), rho_.data(), nullptr, nullptr, n_};
+  pr.mass = Real(mass_);
+  std::vector<double> out(n_probe_);
+  const Index k = static_cast<Index>(n_probe_);
+  for (Index j = 0; j < k; ++j) {
+    double p = 0.0, S = 0.0;
+    pr(particles::load<Dim>(probe_pts_.data(), k, j), p, S);
+    out[j] = S >= probe_S_min_ ? p : 0.0;
+  }
+  return out;
+}
+
+template <int Dim, class Kernel>
+void Solver<Dim, Kernel>::sample_probes() {
+  if (n_probe_ == 0 || t_ < probe_next_ - 1e-12 * (1.0 + std::abs(t_))) return;
+  probe_samples_.push_back(t_);
+  for (double p : probe_now()) probe_samples_.push_back(p);
+  probe_next_ = probe_interval_ > 0 ? (std::floor(t_ / probe_interval_ + 1e-9) + 1.0) * probe_interval_ : t_;
+}
+
+template <int Dim, class Kernel>
+std::vector<double> Solver<Dim, Kernel>::take_probe_samples() {
+  std::vector<double> s;
+  std::swap(s, probe_samples_);
+  return s;
 }
 
 template <int Dim, class Kernel>
@@ -317,15 +432,17 @@ template <int Dim, class Kernel>
 Status Solver<Dim, Kernel>::step_once(double dt_cap) {
   // u^n, sorted; cs from u^n (scan_state at the end of the previous step)
   sort_fluid();
+  sample_probes();
+  const double delta_e_before = delta_e_;
   std::copy(pos_.begin(), pos_.end(), pos0_.begin());
   std::copy(vel_.begin(), vel_.end(), vel0_.begin());
   std::copy(rho_.begin(), rho_.end(), rho0_.begin());
   double dt = 0.0;
   for (int stage = 0; stage < integrators::kTvdRk3Stages; ++stage) {
     if (stage > 0) sort_fluid();
-    compute_prho2();
+    compute_stage_fields();
     const bool shift = p_.shifting_A > 0 && stage == integrators::kTvdRk3Stages - 1;
-    gather_rates(stage == 0, shift);
+    gather_rates(stage == 0, shift, p_.viscosity == Viscosity::alpha_vor);
     if (stage == 0) {
       const Real* a = dvdt_.data();
       const Index n = n_;
@@ -344,7 +461,7 @@ Status Solver<Dim, Kernel>::step_once(double dt_cap) {
             n_active_, 0.0, [&](std::int64_t i) { return double(w2[i]); },
             [](double x, double y) { return x > y ? x : y; });
       }
-      dt = integrators::time_step(p_.h, cs_, p_.alpha, std::sqrt(max_a2), p_.C_cv, p_.C_f, max_s);
+      dt = integrators::time_step(p_.h, cs_, alpha_max_, std::sqrt(max_a2), p_.C_cv, p_.C_f, max_s);
       if (!(dt >= p_.dt_min)) {
         std::ostringstream s;
         s << "time step collapsed to " << dt << " s (floor dt_min = " << p_.dt_min << " s) at t = " << t_
@@ -357,6 +474,7 @@ Status Solver<Dim, Kernel>::step_once(double dt_cap) {
     update_stage(stage, dt);
     if (shift) apply_shift(dt);
   }
+  if (p_.correction != CorrectionKind::none) apply_correction(dt);
   density_filter();
   const double cs_before = cs_;
   scan_state();
@@ -385,6 +503,7 @@ Status Solver<Dim, Kernel>::step_once(double dt_cap) {
     std::copy(pos0_.begin(), pos0_.end(), pos_.begin());
     std::copy(vel0_.begin(), vel0_.end(), vel_.begin());
     std::copy(rho0_.begin(), rho0_.end(), rho_.begin());
+    delta_e_ = delta_e_before;
     scan_state();
     return Status::non_finite;
   }
@@ -420,8 +539,8 @@ Status Solver<Dim, Kernel>::advance(double t_end, std::int64_t max_steps) {
 template <int Dim, class Kernel>
 void Solver<Dim, Kernel>::evaluate_rates() {
   sort_fluid();
-  compute_prho2();
-  gather_rates(true);
+  compute_stage_fields();
+  gather_rates(true, false, true);
 }
 
 template <int Dim, class Kernel>
@@ -466,14 +585,18 @@ template <int Dim, class Kernel>
 std::size_t Solver<Dim, Kernel>::bytes_allocated() const {
   auto b = [](const auto& v) { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
   return b(pos_) + b(vel_) + b(rho_) + b(pos0_) + b(vel0_) + b(rho0_) + b(drdt_) + b(dvdt_) + b(drho_) +
-         b(dudt_) + b(prho2_) + b(omega2_) + b(gradc_) + b(id_) + b(key_) + b(perm_) + b(slot_) + b(cell_start_) + b(scratch_) +
+         b(dudt_) + b(prho2_) + b(omega2_) + b(gradc_) + b(vort_) + b(alpha_) + b(id_) + b(key_) + b(perm_) + b(slot_) + b(cell_start_) + b(scratch_) +
          b(iscratch_) + b(behind_) + b(crossed_ever_) + b(wpos_) + b(wnrm_) + b(bcell_start_);
 }
 
 template <int Dim, class Kernel>
 void Solver<Dim, Kernel>::refresh_diagnostics() {
-  // rates and wall flags of the state being reported (one gather pass; no state change)
-  evaluate_rates();
+  // rates and wall flags of the state being reported (one gather pass). The lagged
+  // vorticity is state: it is reported as is, not recomputed, so that looking at a
+  // run never changes it.
+  sort_fluid();
+  compute_stage_fields();
+  gather_rates(true);
   const Real *pos = pos_.data(), *vel = vel_.data(), *rho = rho_.data();
   const Index n = n_;
   const double m = mass_;
@@ -510,6 +633,27 @@ void Solver<Dim, Kernel>::refresh_diagnostics() {
   for (Index i = 0; i < n_; ++i) ever += crossed_ever_[i];
   diag_.n_behind_wall = behind;
   diag_.n_crossed_ever = ever;
+  diag_.e_injected = delta_e_;
+  diag_.vort_mean = diag_.vort_max = 0.0;
+  if (!vort_.empty()) {
+    const Real* w = vort_.data();
+    const Sums v = be::reduce(
+        n_active_, Sums{}, [&](std::int64_t i) { return Sums{double(w[i]), double(w[i])}; },
+        [](Sums a, Sums b) { return Sums{a.a + b.a, a.b > b.b ? a.b : b.b}; });
+    diag_.vort_mean = v.a / na;
+    diag_.vort_max = v.b;
+  }
+  interactions::WallLoads<Dim> wl;
+  wl.lj = physics::LennardJones::make(Real(p_.lj_D), Real(p_.lj_r0), p_.lj_p1, p_.lj_p2);
+  wl.grid = grid_;
+  wl.bcell_start = bcell_start_.data();
+  wl.fluid = particles::FluidView<Dim>{pos_.data(), vel_.data(), rho_.data(), nullptr, nullptr, n_};
+  wl.wall = particles::BoundaryView<Dim>{wpos_.data(), wnrm_.data(), nb_};
+  wl.mass = Real(mass_);
+  const interactions::WallLoadSums<Dim> loads = be::reduce(
+      n_active_, interactions::WallLoadSums<Dim>{}, [&](std::int64_t a) { return wl(static_cast<Index>(a)); },
+      [](const interactions::WallLoadSums<Dim>& x, const interactions::WallLoadSums<Dim>& y) { return x + y; });
+  for (int k = 0; k < 6; ++k) diag_.wall_load[k] = k < 2 * Dim ? loads.f[k] : 0.0;
 }
 
 #define RIADA_INSTANTIATE(DIM, KERNEL, NAME) template class Solver<DIM, KERNEL>;

@@ -14,6 +14,39 @@ DensityFilterName = Literal["none", "sigma_clip", "delta_sph_molteni2009"]
 KernelName = Literal["wendland_c2", "cubic_spline"]
 
 
+class AlphaVorParams(BaseModel):
+    """alpha_vor: Monaghan's alpha per particle from its vorticity (paper eqs. 10-14, SPEC §2,
+    docs/theory/alpha_vor.md): omega_min/max = c_min/c_max dp^exponent; alpha = alpha_low
+    below omega_min, slope dp (omega - omega_min) between, dp omega_max above."""
+
+    model_config = ConfigDict(extra="forbid", validate_assignment=True)
+
+    c_min: float = Field(0.02, ge=0, description="alpha_vor: omega_min = c_min dp^exponent (1/s, dp in m), paper eq. 10")
+    c_max: float = Field(0.03, ge=0, description="alpha_vor: omega_max = c_max dp^exponent, paper eq. 11")
+    exponent: float = Field(-1.7, description="alpha_vor: exponent of dp in the thresholds")
+    alpha_low: float = Field(0.001, ge=0, description="alpha_vor: alpha below omega_min, paper eq. 12")
+    slope: float = Field(3.0, ge=0, description="alpha_vor: alpha = slope dp (omega - omega_min) between the "
+                         "thresholds, paper eq. 13")
+
+    @model_validator(mode="after")
+    def _order(self) -> "AlphaVorParams":
+        if self.c_max < self.c_min:
+            raise ValueError(f"c_max ({self.c_max}) must not be below c_min ({self.c_min})")
+        return self
+
+
+class CorrectionParams(BaseModel):
+    """Thermodynamic correction U_corr (paper eqs. 15-18, SPEC §3, docs/theory/ucorr.md)."""
+
+    model_config = ConfigDict(extra="forbid", validate_assignment=True)
+
+    kind: Literal["none", "paper", "energy"] = Field(
+        "none", description="U_corr: 'paper' = eq. 18, dv = coef sqrt(du/dt dt / rho) along v (paper units); "
+        "'energy' = |v'|^2 = |v|^2 + 2 coef du/dt dt (coef = fraction of the compression work returned); "
+        "'none' = off")
+    coef: float = Field(0.0, ge=0, description="U_corr coefficient: C_ucorr (paper) or C_E (energy)")
+
+
 class PhysicsParams(BaseModel):
     """Physical and numerical parameters of the WCSPH engine (SI units)."""
 
@@ -28,7 +61,13 @@ class PhysicsParams(BaseModel):
     cs_keep_pressure: bool = Field(
         False, description="when cs changes between steps, remap the densities so that every pressure is "
         "unchanged (no pressure jump from a stiffer or softer EOS); off = the paper (docs/theory/eos.md)")
-    alpha: float = Field(0.01, ge=0, description="Monaghan (1994) artificial viscosity alpha")
+    alpha: float = Field(0.01, ge=0, description="Monaghan (1994) artificial viscosity alpha (viscosity = 'constant')")
+    viscosity: Literal["constant", "alpha_vor"] = Field(
+        "constant", description="artificial viscosity coefficient: 'constant' alpha, or 'alpha_vor' (per particle "
+        "from its vorticity, paper eqs. 10-14)")
+    alpha_vor: AlphaVorParams = Field(default_factory=AlphaVorParams, description="alpha_vor constants")
+    correction: CorrectionParams = Field(default_factory=CorrectionParams,
+                                         description="thermodynamic correction U_corr (paper eq. 18)")
     beta: float = Field(0.0, ge=0, description="Monaghan (1994) quadratic viscosity beta")
     eta2_factor: float = Field(0.01, gt=0, description="eta^2 = eta2_factor * h^2 in mu_ab")
     xsph_eps: float = Field(0.5, ge=0, le=1, description="XSPH epsilon")
@@ -123,6 +162,12 @@ class PhysicsParams(BaseModel):
         p.C_cv, p.C_f, p.dt_min, p.cell_factor = self.C_cv, self.C_f, self.dt_min, self.cell_factor
         p.C_lj, p.C_ac = self.C_lj, self.C_ac
         p.damping = self.damping
+        p.viscosity = getattr(_core.Viscosity, self.viscosity)
+        a = self.alpha_vor
+        p.vor_c_min, p.vor_c_max, p.vor_exponent = a.c_min, a.c_max, a.exponent
+        p.vor_alpha_low, p.vor_slope = a.alpha_low, a.slope
+        p.correction = getattr(_core.CorrectionKind, self.correction.kind)
+        p.correction_coef = self.correction.coef
         p.tensile_eps = self.tensile_eps
         p.cs_keep_pressure = self.cs_keep_pressure
         p.xsph_bounded = self.xsph_bounded

@@ -41,6 +41,12 @@ class Diagnostics:
     n_out: int
     n_behind_wall: int
     n_crossed_ever: int
+    vort_mean: float = 0.0   # vorticity of the last RK stage, alpha_vor only (1/s)
+    vort_max: float = 0.0
+    e_injected: float = 0.0  # kinetic energy added by U_corr since t = 0 (J)
+    # fluid force on the walls facing +x, -x, +y, -y(, +z, -z) (N), pushing outwards:
+    # [0] the upstream end wall (x low), [1] the downstream one, [2*dim-2] the floor
+    wall_load: tuple = (0.0,) * 6
 
     @property
     def e_total(self) -> float:
@@ -207,7 +213,9 @@ class Simulation:
     # ---- reading ----
     @staticmethod
     def _make_diag(raw: dict) -> Diagnostics:
-        return Diagnostics(**{f.name: raw[f.name] for f in dc_fields(Diagnostics)})
+        d = {f.name: raw[f.name] for f in dc_fields(Diagnostics)}
+        d["wall_load"] = tuple(d["wall_load"])
+        return Diagnostics(**d)
 
     def _read_diagnostics(self) -> Diagnostics:
         return self._make_diag(self._solver.diagnostics())
@@ -256,7 +264,8 @@ class Simulation:
         order = np.argsort(s.id())
         return {"t": s.time, "steps": s.steps, "position": np.array(s.pos()[:, order].T),
                 "velocity": np.array(s.vel()[:, order].T), "density": np.array(s.rho()[order]),
-                "crossed_ever": np.array(s.crossed_ever())}
+                "crossed_ever": np.array(s.crossed_ever()), "e_injected": s.injected_energy,
+                **({"vorticity": np.array(s.vorticity()[order])} if s.vorticity() is not None else {})}
 
     def set_state(self, state: dict) -> Diagnostics:
         """Put back a state from `get_state` (same particles, same parameters)."""
@@ -271,11 +280,32 @@ class Simulation:
         s.rho()[:] = np.asarray(state["density"])[ids]
         if "crossed_ever" in state:
             s.crossed_ever()[:] = np.asarray(state["crossed_ever"], dtype=np.uint8)
+        if "vorticity" in state and s.vorticity() is not None:  # alpha_vor's lagged state
+            s.vorticity()[:] = np.asarray(state["vorticity"])[ids]
+        s.set_injected_energy(float(state.get("e_injected", 0.0)))
         s.set_time(float(state["t"]))
         s.set_steps(int(state["steps"]))
         s.sync()
         self._diag = self._read_diagnostics()
         return self._diag
+
+    # ---- pressure probes ----
+    def set_probes(self, points, interval: float = 0.0, S_min: float = 0.1) -> None:
+        """Sample the SPH-interpolated pressure at `points` (k, dim), at the start of the
+        first step at or after each multiple of `interval` s (0: every step); a probe
+        whose kernel sum S = sum (m/rho) W is below `S_min` is dry and reads 0."""
+        pts = np.asarray(points, dtype=float).reshape(-1, self.dim)
+        if interval < 0 or S_min < 0:
+            raise ValueError("probe interval and S_min must be >= 0")
+        self._solver.set_probes(np.ascontiguousarray(pts.T, dtype=_REAL), float(interval), float(S_min))
+
+    def take_probe_samples(self) -> np.ndarray:
+        """Rows (t, p_1, ..., p_k) recorded since the last call (Pa)."""
+        return np.array(self._solver.take_probe_samples())
+
+    def probe_now(self) -> np.ndarray:
+        """Probe pressures (Pa) for the current state."""
+        return np.array(self._solver.probe_now())
 
     @property
     def walls(self) -> tuple[np.ndarray, np.ndarray]:

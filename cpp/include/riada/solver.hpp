@@ -10,11 +10,15 @@
 
 #include "riada/config.hpp"
 #include "riada/neighbors/cell_grid.hpp"
+#include "riada/physics/alpha_vor.hpp"
 #include "riada/physics/shifting.hpp"
+#include "riada/physics/thermo_correction.hpp"
 
 namespace riada {
 
 enum class DensityFilter : int { none = 0, sigma_clip = 1, delta_sph_molteni2009 = 2 };
+enum class Viscosity : int { constant = 0, alpha_vor = 1 };
+using physics::CorrectionKind;
 
 // Everything the engine needs, in SI units. The Python layer fills every field.
 struct SolverParams {
@@ -25,7 +29,11 @@ struct SolverParams {
   double cs_min = 10.0;        // lower bound of the sound speed (m/s)
   double cs_factor = 10.0;     // cs = max(cs_factor * max|v|, cs_min)
   bool cs_keep_pressure = false;  // when cs changes, remap densities so that p is continuous
-  double alpha = 0.01;         // Monaghan alpha
+  double alpha = 0.01;         // Monaghan alpha (Viscosity::constant)
+  Viscosity viscosity = Viscosity::constant;
+  // alpha_vor (SPEC §2, paper eqs. 10-14): omega_min/max = c_min/c_max dp^exponent
+  double vor_c_min = 0.02, vor_c_max = 0.03, vor_exponent = -1.7;
+  double vor_alpha_low = 0.001, vor_slope = 3.0;
   double beta = 0.0;
   double eta2_factor = 0.01;   // eta^2 = eta2_factor h^2
   double xsph_eps = 0.5;
@@ -54,7 +62,11 @@ struct SolverParams {
   double shifting_isolated = 1.0;  // div r below this is a splash, not shifted (3D 1.0, 2D 0.7)
   double shifting_max = 0.1;       // |dr| <= shifting_max * dp per step
   double damping = 0.0;        // dv/dt -= damping * v (1/s): dynamic relaxation, settling only
-  bool compute_dudt = false;   // U_corr hook (SPEC §3)
+  bool compute_dudt = false;   // keep du/dt of eq. 17 even without a correction (testing)
+  // Thermodynamic correction U_corr (SPEC §3, paper eq. 18)
+  CorrectionKind correction = CorrectionKind::none;
+  double correction_coef = 0.0;
+  double correction_v_floor = 1.0e-6;  // m/s: no direction to add along below this
 };
 
 enum class Status : int { ok = 0, non_finite = 1, dt_collapse = 2 };
@@ -69,6 +81,9 @@ struct Diagnostics {
   Index n_out = 0;            // fluid particles outside the domain box (frozen)
   Index n_behind_wall = 0;    // fluid particles on the solid side of a wall now
   Index n_crossed_ever = 0;   // distinct fluid particles ever found behind a wall
+  double vort_mean = 0.0, vort_max = 0.0;  // vorticity of the last stage (alpha_vor only), 1/s
+  double e_injected = 0.0;    // kinetic energy added by U_corr since t = 0 (J)
+  double wall_load[6] = {};   // fluid force on walls facing +x, -x, +y, -y(, +z, -z) (N), interactions/wall_loads.hpp
   Status status = Status::ok;
   std::string message;        // what went wrong, when status != ok
 };
@@ -105,6 +120,15 @@ class Solver {
   Real* dvdt() { return dvdt_.data(); }
   Real* drho() { return drho_.data(); }
   Real* dudt() { return dudt_.empty() ? nullptr : dudt_.data(); }
+  Real* vorticity() { return vort_.empty() ? nullptr : vort_.data(); }  // alpha_vor state (lagged one stage)
+  double injected_energy() const { return delta_e_; }
+  void set_injected_energy(double e) { delta_e_ = e; }
+  // Pressure probes at k points (Dim blocks of k), sampled at the start of the first
+  // step at or after each multiple of `interval`; a probe with S < S_min reads 0.
+  void set_probes(std::vector<Real> points, double interval, double S_min);
+  std::size_t n_probes() const { return n_probe_; }
+  std::vector<double> probe_now();            // p at every probe for the current state
+  std::vector<double> take_probe_samples();   // rows (t, p_1..p_k) since the last call
   const Real* wall_pos() const { return wpos_.data(); }
   const Real* wall_normal() const { return wnrm_.data(); }
   std::vector<Real> pressure() const;                 // Tait EOS at the current cs
@@ -117,8 +141,12 @@ class Solver {
 
  private:
   void sort_fluid();
-  void compute_prho2();
-  void gather_rates(bool wall_check, bool shift = false);
+  void compute_stage_fields();  // p/rho^2 and, with alpha_vor, alpha from the lagged vorticity
+  void gather_rates(bool wall_check, bool shift = false, bool vort = false);
+  void apply_correction(double dt);
+  void sample_probes();
+  void ensure_buffers();
+  physics::AlphaVorLopez2010 alpha_vor() const;
   void apply_shift(double dt);
   physics::ShiftingLind2012 shifting() const;
   void update_stage(int stage, double dt);
@@ -138,6 +166,14 @@ class Solver {
   // fluid, sorted by cell: current stage u, base u^n, rates L(u)
   std::vector<Real> pos_, vel_, rho_, pos0_, vel0_, rho0_;
   std::vector<Real> drdt_, dvdt_, drho_, dudt_, prho2_, omega2_, gradc_;
+  std::vector<Real> vort_, alpha_;  // alpha_vor: vorticity (state, lagged) and this stage's alpha
+  double delta_e_ = 0.0;            // U_corr: injected kinetic energy
+  double alpha_max_ = 0.0;          // largest alpha of the current stage
+  // probes
+  std::vector<Real> probe_pts_;
+  std::size_t n_probe_ = 0;
+  double probe_interval_ = 0.0, probe_next_ = 0.0, probe_S_min_ = 0.0;
+  std::vector<double> probe_samples_;
   std::vector<Index> id_, key_, perm_, slot_, cell_start_;
   std::vector<Real> scratch_;
   std::vector<Index> iscratch_;

@@ -10,13 +10,16 @@
 //   acoustic     w_a^2 = cs^2 |D_a|^2 / rho_a^2,  D_a = sum_b m grad_a W_ab
 // (D_a = d(drho_a/dt)/dv_a: zero inside a regular lattice, large at a free surface
 // or next to a clumped neighbour), each divided by its coefficient squared;
-// and, when shifting is on, the grad C_a it uses (physics/shifting.hpp).
+// and, when shifting is on, the grad C_a it uses (physics/shifting.hpp); and, when
+// alpha_vor is on, the vorticity omega_a (physics/alpha_vor.hpp) that sets alpha_a for
+// the next stage (the alpha of this stage comes in through fluid.alpha).
 // with P = p / rho^2. Writes only particle a (house rule 2).
 #pragma once
 
 #include "riada/config.hpp"
 #include "riada/neighbors/cell_grid.hpp"
 #include "riada/particles/fields.hpp"
+#include "riada/physics/alpha_vor.hpp"
 #include "riada/physics/density.hpp"
 #include "riada/physics/shifting.hpp"
 #include "riada/physics/tensile.hpp"
@@ -68,6 +71,8 @@ struct FluidRates {
     Vec<Dim> gradc = Vec<Dim>::zero();
     Real divr = Real(0);
     const bool want_shift = out.gradc != nullptr;
+    const bool want_vort = out.vort != nullptr;
+    physics::CurlSum<Dim> curl;
 
     neighbors::for_each_neighbor_run(grid, cell_start, c, [&](Index b0, Index b1) {
       for (Index b = b0; b < b1; ++b) {
@@ -92,6 +97,7 @@ struct FluidRates {
         acc -= rab * (mass * (P_a + P_b + R + pi) * F);
         xs -= vab * xsph.weight(mass, rhobar, w);  // v_ba = -v_ab
         xs_S += mass / rhobar * w;
+        if (want_vort) curl.add(mass / rho_b, vab, rab * F);
         if (want_shift) {
           const Real V_b = mass / rho_b;
           gradc += rab * (shifting.weight(V_b, w) * F);
@@ -123,6 +129,7 @@ struct FluidRates {
     particles::store<Dim>(out.drdt, out.n, a, va + xs * xsph.scale(xs_S));
     out.drho[a] = cont + diff;
     if (out.dudt) out.dudt[a] = P_a * cont;
+    if (want_vort) out.vort[a] = curl.magnitude();
     if (want_shift) {
       const Vec<Dim> wall_n = nearest < wall.n ? wall.nrm(nearest) : Vec<Dim>::zero();  // a wall within 2h
       particles::store<Dim>(out.gradc, out.n, a, shifting.used_gradient(gradc, D, divr, wall_n));

@@ -53,6 +53,7 @@ struct RatesView {
   Real* dudt;   // compression work per unit mass (U_corr hook); nullptr: not wanted
   Real* omega2; // squared local frequency over its coefficient (1/s^2), bounds dt; nullptr: not wanted
   Real* gradc;  // shifting: the grad C the shift uses (Dim blocks); nullptr: not wanted
+  Real* vort;   // alpha_vor: vorticity magnitude (1/s); nullptr: not wanted
   Index n;
 };
 

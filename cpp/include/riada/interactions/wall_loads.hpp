@@ -1,0 +1,64 @@
+// Loads of the fluid on the walls, for diagnostics (docs/theory/analysis.md): the
+// Lennard-Jones forces of paper eq. 6 summed per wall orientation. A wall particle
+// belongs to bin 2d (its normal points mostly along +e_d: a wall at the low-d side of
+// the fluid, e.g. the upstream end wall or the floor) or 2d + 1 (mostly along -e_d: the
+// high-d side, e.g. the downstream end wall). The load of bin 2d(+1) is the force the
+// fluid presses onto those walls along -e_d (+e_d), in newtons: positive = pushes the
+// wall outwards. At rest the floor's load equals the fluid's weight.
+#pragma once
+
+#include "riada/config.hpp"
+#include "riada/neighbors/cell_grid.hpp"
+#include "riada/particles/fields.hpp"
+#include "riada/physics/walls.hpp"
+
+namespace riada::interactions {
+
+template <int Dim>
+struct WallLoadSums {
+  double f[2 * Dim] = {};
+  RIADA_HD WallLoadSums operator+(const WallLoadSums& o) const {
+    WallLoadSums s;
+    for (int k = 0; k < 2 * Dim; ++k) s.f[k] = f[k] + o.f[k];
+    return s;
+  }
+};
+
+template <int Dim>
+RIADA_HD int wall_bin(const Vec<Dim>& n) {
+  int best = 0;
+  for (int d = 1; d < Dim; ++d)
+    if ((n[d] < 0 ? -n[d] : n[d]) > (n[best] < 0 ? -n[best] : n[best])) best = d;
+  return 2 * best + (n[best] < Real(0) ? 1 : 0);
+}
+
+template <int Dim>
+struct WallLoads {
+  physics::LennardJones lj;
+  neighbors::CellGrid<Dim> grid;
+  const Index* bcell_start;
+  particles::FluidView<Dim> fluid;
+  particles::BoundaryView<Dim> wall;
+  Real mass;
+
+  RIADA_HD WallLoadSums<Dim> operator()(Index a) const {
+    WallLoadSums<Dim> s;
+    const Vec<Dim> ra = fluid.r(a);
+    int c[Dim] = {};
+    grid.coords(ra, c);
+    neighbors::for_each_neighbor_run(grid, bcell_start, c, [&](Index b0, Index b1) {
+      for (Index b = b0; b < b1; ++b) {
+        const Vec<Dim> rab = ra - wall.r(b);
+        const Real k = lj.factor(norm2(rab));
+        if (k == Real(0)) continue;
+        const int bin = wall_bin<Dim>(wall.nrm(b));
+        const int d = bin / 2;
+        // force on the wall = -m k r_ab; its component along -e_d (bin 2d) or +e_d (2d+1)
+        s.f[bin] += double(mass * k) * ((bin & 1) ? -double(rab[d]) : double(rab[d]));
+      }
+    });
+    return s;
+  }
+};
+
+}  // namespace riada::interactions

@@ -1,0 +1,34 @@
+// Thermodynamic correction U_corr (paper eqs. 15-18, SPEC §3; docs/theory/ucorr.md):
+// the compression work per unit mass du_a/dt = (p_a/rho_a^2) sum_b m v_ab . grad_a W_ab
+// (eq. 17) is returned to the flow as kinetic energy, once per full time step after
+// the RK3 update, only where du_a/dt > 0, along the particle's own velocity:
+//   paper  (eq. 18):  |v_a'| = |v_a| + C_ucorr sqrt(du_a/dt dt / rho_a)   (paper's units)
+//   energy (riada):   |v_a'|^2 = |v_a|^2 + 2 C_E du_a/dt dt               (C_E dimensionless:
+//                     the fraction of the compression work handed back)
+// Nothing happens where |v_a| < v_floor (no direction to add along).
+#pragma once
+
+#include "riada/config.hpp"
+
+namespace riada::physics {
+
+enum class CorrectionKind : int { none = 0, paper = 1, energy = 2 };
+
+struct ThermoCorrection {
+  CorrectionKind kind;
+  Real coef;
+  Real v_floor;
+
+  // The factor v_a' = factor * v_a (1 where nothing is added).
+  RIADA_HD Real factor(Real speed, Real dudt, Real dt, Real rho) const {
+    if (kind == CorrectionKind::none || !(dudt > Real(0)) || !(speed > v_floor)) return Real(1);
+    Real s = speed;
+    if (kind == CorrectionKind::paper)
+      s = speed + coef * sqrt(dudt * dt / rho);
+    else
+      s = sqrt(speed * speed + Real(2) * coef * dudt * dt);
+    return s / speed;
+  }
+};
+
+}  // namespace riada::physics

@@ -1,0 +1,145 @@
+"""alpha_vor and U_corr inside the engine (SPEC §2, §3): the vorticity the gather pass
+computes, alpha_vor reducing to a constant alpha, the injected energy Delta E
+accounting exactly for what U_corr adds, and the wall loads and pressure probes the
+analysis uses (docs/theory/analysis.md)."""
+
+import numpy as np
+import pytest
+
+import riada
+from riada import PhysicsParams, Simulation
+
+G = 9.81
+
+
+def lattice_sim(dim, vel_fn, n_side=16, **physics):
+    dp = 0.02
+    pos = riada.geometry.fill_box([0.0] * dim, [n_side * dp] * dim, dp)
+    params = PhysicsParams(dp=dp, cs_min=10.0, gravity=(0.0,) * dim, viscosity="alpha_vor", **physics)
+    empty = np.zeros((0, dim))
+    return Simulation(pos, empty, empty, params, fluid_vel=vel_fn(pos))
+
+
+def interior(sim, margin):
+    pos = sim.fields["position"].astype(float)
+    lo, hi = pos.min(axis=0), pos.max(axis=0)
+    return np.all((pos > lo + margin) & (pos < hi - margin), axis=1)
+
+
+def test_vorticity_of_rigid_rotation_2d():
+    omega = 3.0
+    c = 0.16
+    sim = lattice_sim(2, lambda p: np.c_[-omega * (p[:, 1] - c), omega * (p[:, 0] - c)])
+    sim._solver.evaluate_rates()
+    w = np.array(sim._solver.vorticity())
+    inner = interior(sim, 2 * sim.params.h)
+    assert inner.sum() > 20
+    # curl of a rigid rotation is 2 omega; SPH on a lattice, within its normalisation error
+    assert np.median(w[inner]) == pytest.approx(2 * omega, rel=0.03)
+    assert np.all(np.abs(w[inner] - 2 * omega) < 0.05 * 2 * omega)
+
+
+def test_vorticity_of_shear_3d_and_of_uniform_flow():
+    S = 2.0
+    sim = lattice_sim(3, lambda p: np.c_[S * p[:, 2], np.zeros(len(p)), np.zeros(len(p))], n_side=10)
+    sim._solver.evaluate_rates()
+    inner = interior(sim, 2 * sim.params.h)
+    w = np.array(sim._solver.vorticity())
+    assert np.all(np.abs(w[inner] - S) < 0.05 * S)
+    sim = lattice_sim(3, lambda p: np.tile([0.4, -0.2, 0.1], (len(p), 1)), n_side=8)
+    sim._solver.evaluate_rates()
+    assert np.max(np.abs(sim._solver.vorticity())) < 1e-4
+
+
+def dam_break_2d(**physics):
+    return riada.setups.lobovsky_dam_break(H=0.3, dp=0.02, dim=2, threads=1, **physics)
+
+
+def test_alpha_vor_with_thresholds_out_of_reach_is_constant_alpha_low():
+    # omega never reaches omega_min: every alpha is alpha_low, bit for bit the constant model
+    a = dam_break_2d(viscosity="alpha_vor", alpha_vor={"c_min": 1e9, "c_max": 1e9, "alpha_low": 0.004})
+    b = dam_break_2d(alpha=0.004)
+    a.advance(0.3)
+    b.advance(0.3)
+    assert a.diagnostics.steps == b.diagnostics.steps
+    np.testing.assert_array_equal(a.get_state()["position"], b.get_state()["position"])
+    assert a.diagnostics.vort_max > 0 and b.diagnostics.vort_max == 0
+
+
+def test_alpha_vor_changes_the_flow_and_reports_vorticity():
+    a = dam_break_2d(viscosity="alpha_vor")
+    b = dam_break_2d(alpha=0.01)
+    a.advance(0.4)
+    b.advance(0.4)
+    d = a.diagnostics
+    assert 0 < d.vort_mean < d.vort_max
+    assert not np.array_equal(a.get_state()["position"], b.get_state()["position"])
+
+
+@pytest.mark.parametrize("kind,coef", [("paper", 20.0), ("energy", 0.5)])
+def test_injected_energy_is_exactly_the_kinetic_energy_added(kind, coef):
+    a, b = dam_break_2d(), dam_break_2d()
+    a.advance(0.3)
+    b.advance(0.3)
+    a.update_params(correction={"kind": kind, "coef": coef})
+    va0 = a.get_state()["velocity"].astype(float)
+    a.step(1)
+    b.step(1)
+    assert a.diagnostics.dt == b.diagnostics.dt  # dt is set before the correction
+    ek_a, ek_b = a.diagnostics.e_kin, b.diagnostics.e_kin
+    dE = a.diagnostics.e_injected
+    assert dE > 0
+    assert ek_a - ek_b == pytest.approx(dE, rel=2e-3)
+    va, vb = a.get_state()["velocity"].astype(float), b.get_state()["velocity"].astype(float)
+    sa, sb = np.linalg.norm(va, axis=1), np.linalg.norm(vb, axis=1)
+    assert np.all(sa >= sb * (1 - 1e-6))  # only ever speeds a particle up ...
+    moved = sa > sb * (1 + 1e-4)
+    assert 0 < moved.sum() < len(sa)
+    cos = np.sum(va[moved] * vb[moved], axis=1) / (sa[moved] * sb[moved])
+    assert np.all(cos > 1 - 1e-5)  # ... along its own velocity
+    assert va0.shape == va.shape
+
+
+def test_correction_with_zero_coefficient_changes_nothing():
+    a = dam_break_2d(correction={"kind": "paper", "coef": 0.0})
+    b = dam_break_2d()
+    a.advance(0.2)
+    b.advance(0.2)
+    np.testing.assert_array_equal(a.get_state()["velocity"], b.get_state()["velocity"])
+    assert a.diagnostics.e_injected == 0.0
+
+
+@pytest.fixture(scope="module")
+def settled_2d():
+    sim = riada.setups.still_water(length=0.4, depth=0.2, dp=0.01, dim=2, threads=1, alpha=0.02)
+    sim.settle(3.0)
+    return sim
+
+
+def test_wall_loads_of_still_water_2d(settled_2d):
+    sim = settled_2d
+    d = sim.diagnostics
+    weight = sim.n_fluid * sim.mass * G  # N per metre of width (2D)
+    floor = d.wall_load[2]   # walls facing +z: the floor
+    assert floor == pytest.approx(weight, rel=0.03)
+    H = riada.setups.fluid_depth(sim)
+    side = 0.5 * 1000 * G * H**2  # hydrostatic thrust on a vertical wall
+    assert d.wall_load[0] == pytest.approx(side, rel=0.15)
+    assert d.wall_load[1] == pytest.approx(side, rel=0.15)
+    assert d.wall_load[3] == 0.0  # no lid
+
+
+def test_pressure_probes_read_hydrostatic_pressure(settled_2d):
+    sim = settled_2d
+    surface = sim.fields["position"][:, -1].max() + 0.5 * sim.params.dp
+    pts = np.array([[0.2, 0.05], [0.2, 0.1], [0.2, 0.5]])  # two in the water, one in the air
+    sim.set_probes(pts, interval=0.0)
+    p = sim.probe_now()
+    expect = 1000 * G * (surface - pts[:2, 1])
+    np.testing.assert_allclose(p[:2], expect, rtol=0.06)
+    assert p[2] == 0.0
+    t0 = sim.time
+    sim.step(3)
+    rows = sim.take_probe_samples()
+    assert rows.shape == (3, 4) and rows[0, 0] == t0
+    assert sim.take_probe_samples().shape == (0, 4)
