@@ -149,6 +149,44 @@ def check(case: Annotated[Path, typer.Argument(help="case file (TOML)")], set_: 
 
 
 @app.command()
+def calibrate(case: Annotated[Path, typer.Argument(help="case file (TOML); its run.t_end is the calibration time")],
+              target_impacts: Annotated[int, typer.Option("--target-impacts", help="end-wall impacts to reach by t_end")],
+              param: Annotated[str, typer.Option("--param", help="the case key to calibrate")] = "physics.correction.coef",
+              out_dir: Annotated[Optional[Path], typer.Option("--out", help="folder for the trial runs and results.csv")] = None,
+              start: Annotated[float, typer.Option(help="first non-zero trial value")] = 1.0,
+              grow: Annotated[float, typer.Option(help="bracketing factor")] = 4.0,
+              rtol: Annotated[float, typer.Option(help="stop when the bracket is narrower than rtol * its upper end")] = 0.1,
+              max_runs: Annotated[int, typer.Option(help="most whole runs to spend")] = 12,
+              threads: Annotated[Optional[int], typer.Option(help="OpenMP threads per run")] = None,
+              set_: SetOpt = None):
+    """Find the smallest value of PARAM at which CASE reaches TARGET end-wall impacts by
+    its t_end (bracketing, then bisection over whole runs; riada/calibrate.py)."""
+    from .calibrate import calibrate as run_calibration
+
+    c = _load(case, set_)
+    out_dir = out_dir or Path(f"{c.name}_calibrate")
+    out.print(f"riada {__version__}: calibrating {param} of {c.name} for {target_impacts} impacts by "
+              f"t = {c.run.t_end} s -> {out_dir}", highlight=False)
+
+    def show(t):
+        got = "blew up/escaped" if t.impacts is None else f"{t.impacts} impacts"
+        out.print(f"  {param} = {t.value:.6g}: {got} ({t.status}, {t.wall_s:.0f} s wall)", highlight=False)
+
+    try:
+        res = run_calibration(case, target_impacts, param, out_dir, set_ or [], start=start, grow=grow, rtol=rtol,
+                              max_runs=max_runs, threads=threads, progress=show)
+    except CaseError as e:
+        _fail(e)
+    if res.hi is None:
+        out.print(f"[bold red]not reached[/]: {target_impacts} impacts not reached up to {param} = {res.lo:.6g} "
+                  f"within {max_runs} runs; see {out_dir / 'results.csv'}")
+        raise typer.Exit(1)
+    note = "" if res.exact else " (no trial gave exactly the target: the count jumps over it)"
+    out.print(f"[bold green]calibrated[/]: {param} = {res.hi:.6g} (bracket [{res.lo:.6g}, {res.hi:.6g}], "
+              f"{len(res.trials)} runs){note}; table: {out_dir / 'results.csv'}", highlight=False)
+
+
+@app.command()
 def info():
     """Version, build options, backends and threads."""
     out.print(f"riada {__version__}")

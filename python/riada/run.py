@@ -30,7 +30,13 @@ from .case import Case, CaseError
 from .io import PvdSeries, RunDir, TimeSeriesWriter, read_checkpoint, write_checkpoint, write_particles
 from .simulation import Simulation, SimulationError
 
-TIMESERIES_COLUMNS = ["t", "dt", "cs", "steps", "e_kin", "e_pot", "e_total", "max_v", "rho_mean", "rho_std",
+# Time-series columns (docs/user/outputs.md): energies of the fluid (J; e_injected =
+# Delta E, the kinetic energy U_corr has added since t = 0), vorticity of the last RK
+# stage (alpha_vor only, 1/s, and times dp as in the paper's Fig. 5), and the fluid
+# loads on the walls (N; 2D: per metre of width) facing +x (F_xlo: the upstream end
+# wall), -x (F_xhi: the downstream end wall) and +z (F_floor).
+TIMESERIES_COLUMNS = ["t", "dt", "cs", "steps", "e_kin", "e_pot", "e_total", "e_injected", "max_v", "rho_mean",
+                      "rho_std", "vort_mean", "vort_max", "vort_mean_dp", "vort_max_dp", "F_xlo", "F_xhi", "F_floor",
                       "n_out", "n_behind_wall", "n_crossed_ever", "wall_s"]
 _EPS = 1e-9  # relative tolerance on event times
 
@@ -100,9 +106,19 @@ class Runner:
         self.frame += 1
 
     def _write_row(self, wall_s: float) -> None:
-        d = self.sim.diagnostics.as_dict()
+        diag = self.sim.diagnostics
+        d = diag.as_dict()
+        dp, dim = self.sim.params.dp, self.sim.dim
+        d["vort_mean_dp"], d["vort_max_dp"] = diag.vort_mean * dp, diag.vort_max * dp
+        d["F_xlo"], d["F_xhi"], d["F_floor"] = diag.wall_load[0], diag.wall_load[1], diag.wall_load[2 * (dim - 1)]
         d["wall_s"] = round(wall_s, 3)
         self.series.write(d)
+
+    def _drain_probes(self) -> None:
+        if self.probes is None:
+            return
+        for row in self.sim.take_probe_samples():
+            self.probes.write(dict(zip(self.probes.columns, row.tolist())))
 
     def _checkpoint(self, wall_s: float) -> None:
         write_checkpoint(self.dir.checkpoint, self.sim.get_state(), self._meta(wall_s))
@@ -148,6 +164,10 @@ class Runner:
                 wall_before += time.perf_counter() - t_settle
             self.e0 = sim.diagnostics.e_total
         self.series = TimeSeriesWriter(rd.timeseries, TIMESERIES_COLUMNS)
+        self.probes = None
+        if out.probes:
+            sim.set_probes([p.at for p in out.probes], out.probe_interval, out.probe_dry_S)
+            self.probes = TimeSeriesWriter(rd.probes, ["t"] + [f"p_{p.name}" for p in out.probes])
         steps0, t0 = sim.diagnostics.steps, sim.time
         start = time.perf_counter()
         self.segment_wall = 0.0
@@ -164,7 +184,10 @@ class Runner:
                 advanced = True
                 target = min(self._next(out.interval), self._next(out.timeseries_interval),
                              self._next(out.checkpoint_interval), self.t_end)
-                sim.advance(target)
+                try:
+                    sim.advance(target)
+                finally:
+                    self._drain_probes()
                 self.segment_wall = time.perf_counter() - start
                 d = sim.diagnostics
                 if self._due(out.timeseries_interval) or sim.time >= self.t_end * (1 - _EPS):
@@ -195,6 +218,8 @@ class Runner:
             status, message = "interrupted", f"interrupted at t = {sim.time:.6g} s; checkpoint written"
         finally:
             self.series.close()
+            if self.probes is not None:
+                self.probes.close()
         self.segment_wall = time.perf_counter() - start
         return self._info(status, wall(), steps0, t0, message)
 
@@ -218,6 +243,8 @@ class Runner:
         self.e0 = meta["e0"]
         self.frame = int(meta["frame"])
         TimeSeriesWriter.truncate_after(rd.timeseries, self.sim.time)
+        # probe rows are samples at step starts: the one at the checkpoint time itself is taken again
+        TimeSeriesWriter.truncate_after(rd.probes, self.sim.time - 2e-9)
         self.pvd = PvdSeries.read(rd.pvd)
         for f in self.pvd.truncate_after(self.sim.time):
             (rd.path / f).unlink(missing_ok=True)

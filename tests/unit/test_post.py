@@ -62,3 +62,53 @@ def test_front_skips_spray_and_ignores_particles_off_the_floor():
     pos3 = np.insert(pos, 1, 0.05, axis=1)                    # the same in 3D (x, y, z)
     assert front_position(pos3, dp) == pytest.approx(0.79)
     assert np.isnan(front_position(pos[pos[:, -1] > 0.3], dp))
+
+
+def _sloshing_series(n_hits, period=1.5, F_rest=10.0, amp=4.0, noise=3.0, seed=0):
+    """End-wall loads of a synthetic sloshing tank: the column's own thrust on the
+    upstream wall decaying at the start, then alternating run-ups on the two walls."""
+    import pandas as pd
+
+    rng = np.random.default_rng(seed)
+    t = np.arange(0, 10.0, 0.01)
+    lo = np.where(t < 0.6, 60 * (1 - t / 0.6) * (1 + 0.8 * np.sin(60 * t)), F_rest)
+    hi = np.full_like(t, F_rest)
+    hi[t < 0.4] = 0.0
+    for k in range(n_hits):
+        t0 = 0.5 + k * period
+        pulse = amp * F_rest * np.exp(-((t - t0 - 0.15) / 0.1) ** 2)
+        (hi if k % 2 == 0 else lo)[:] += pulse
+    lo += rng.normal(0, noise, t.shape)
+    hi += rng.normal(0, noise, t.shape)
+    return pd.DataFrame({"t": t, "F_xlo": lo, "F_xhi": hi})
+
+
+@pytest.mark.parametrize("n_hits", [1, 4, 6])
+def test_wall_impacts_counts_run_ups_not_the_column_or_noise(n_hits):
+    from riada.post import wall_impacts
+
+    ts = _sloshing_series(n_hits)
+    im = wall_impacts(ts, F_rest=10.0)
+    assert im.count == n_hits
+    assert im.times_hi[0] == pytest.approx(0.5 + 0.15, abs=0.15)
+    assert all(t > im.times_hi[0] for t in im.times_lo)  # the decaying column is not an impact
+
+
+def test_wall_impacts_weak_run_ups_do_not_count():
+    from riada.post import wall_impacts
+
+    ts = _sloshing_series(5, amp=0.5, noise=1.0)  # run-ups to 1.5 F_rest < 2 F_rest
+    assert wall_impacts(ts, F_rest=10.0).count == 0
+
+
+def test_rest_load_and_energy_budget():
+    import pandas as pd
+
+    from riada.post import energy_budget, rest_load
+
+    # 0.0252 m^3 in the 1.6 x 0.15 m tank: d = 0.105 m
+    assert rest_load(0.0252, 1.6, 0.15) == pytest.approx(0.5 * 1000 * 9.81 * 0.105**2 * 0.15)
+    t = np.linspace(0, 10, 1001)
+    b = energy_budget(pd.DataFrame({"t": t, "e_total": 30 - t, "e_injected": 0.5 * t}))
+    assert b.E_integral == pytest.approx(250.0) and b.dE_integral == pytest.approx(25.0)
+    assert b.E0 == 30 and b.dE_end == pytest.approx(5.0)

@@ -136,6 +136,14 @@ class Run(_Strict):
         0.01, ge=0, le=1, description="stop the run when more than this fraction of the fluid has left the domain")
 
 
+class Probe(_Strict):
+    """A pressure probe: the SPH interpolation of the fluid pressure at a point
+    (docs/theory/analysis.md), written to probes.csv as column p_<name> (Pa)."""
+
+    name: str = Field(pattern=r"^[A-Za-z0-9_.-]+$", description="probe name (letters, digits, _ . -)")
+    at: Coords = Field(description="position (m), dim coordinates")
+
+
 class Output(_Strict):
     interval: float = Field(0.05, gt=0, description="particle snapshot interval (s of simulated time)")
     timeseries_interval: float = Field(0.01, gt=0, description="time-series row interval (s)")
@@ -143,6 +151,22 @@ class Output(_Strict):
     format: Literal["vtu"] = Field("vtu", description="particle snapshot format: VTK XML unstructured grid "
                                    "per frame plus a .pvd series (ParaView opens it directly)")
     walls: bool = Field(True, description="write the wall particles once, as walls.vtu")
+    probes: list[Probe] = Field(default_factory=list, description="pressure probes ([[output.probes]] tables)")
+    probe_interval: float = Field(
+        0.0, ge=0, description="probe sampling interval (s): a sample at the start of the first step at or "
+        "after each multiple; 0 = every step. Probes never shorten a step")
+    probe_dry_S: float = Field(
+        0.1, ge=0, description="a probe whose kernel sum S = sum (m/rho) W is below this is dry and reads 0 "
+        "(S is about 1 inside the fluid and 0.5 on a wall face)")
+
+    @field_validator("probes")
+    @classmethod
+    def _unique_probes(cls, v):
+        names = [p.name for p in v]
+        dup = sorted({n for n in names if names.count(n) > 1})
+        if dup:
+            raise ValueError(f"probe names must be unique, {dup} repeats")
+        return v
 
 
 class Case(_Strict):
@@ -201,6 +225,8 @@ class Case(_Strict):
                 check(f"walls[{i}].{k}", getattr(w, k, None))
             if w.kind == "stl" and self.dim != 3:
                 raise ValueError(f"walls[{i}]: STL walls need dim = 3")
+        for i, pr in enumerate(self.output.probes):
+            check(f"output.probes[{i}].at", pr.at)
         check("domain.lo", self.domain.lo)
         check("domain.hi", self.domain.hi)
         if (self.domain.lo is None) != (self.domain.hi is None):

@@ -19,6 +19,7 @@ class RunResult:
     case: dict              # case.resolved.toml
     timeseries: pd.DataFrame
     frames: list[tuple[float, Path]]  # (t, snapshot file)
+    probes: pd.DataFrame | None = None  # probes.csv (t, p_<name>...), when the case has probes
 
     def snapshot(self, k: int) -> dict:
         """Arrays of frame k (position, velocity, density, pressure, id)."""
@@ -36,4 +37,5 @@ def read_run(path: str | Path) -> RunResult:
     case = tomllib.loads(rd.case.read_text(encoding="utf-8")) if rd.case.exists() else {}
     ts = pd.read_csv(rd.timeseries) if rd.timeseries.exists() else pd.DataFrame()
     frames = [(t, rd.path / f) for t, f in PvdSeries.read(rd.pvd).frames]
-    return RunResult(rd.path, rd.read_info(), case, ts, frames)
+    probes = pd.read_csv(rd.probes) if rd.probes.exists() else None
+    return RunResult(rd.path, rd.read_info(), case, ts, frames, probes)

@@ -3,6 +3,7 @@
     DIR/case.resolved.toml   the case with every default filled in
     DIR/run.json             version, build, threads, particle counts, status, wall time, throughput
     DIR/timeseries.csv       one row per output.timeseries_interval, written during the run
+    DIR/probes.csv           pressure probes (t, p_<name>...), when the case has any
     DIR/particles.pvd        the snapshot series (ParaView: File > Open this file)
     DIR/particles/frame_NNNNNN.vtu
     DIR/walls.vtu            the wall particles, once
@@ -34,6 +35,7 @@ class RunDir:
     case = property(lambda self: self.path / "case.resolved.toml")
     run_json = property(lambda self: self.path / "run.json")
     timeseries = property(lambda self: self.path / "timeseries.csv")
+    probes = property(lambda self: self.path / "probes.csv")
     pvd = property(lambda self: self.path / "particles.pvd")
     frames = property(lambda self: self.path / "particles")
     walls = property(lambda self: self.path / "walls.vtu")

@@ -1,0 +1,138 @@
+"""Calibration of one case parameter against a target wall-impact count (issue 4):
+the paper's "run whole simulations until the coefficient fits", automated.
+
+`calibrate(case_path, target, param)` runs the case to its t_end with the parameter
+(e.g. physics.correction.coef) set to trial values and counts the end-wall impacts
+of each run (riada.post.run_impacts). It assumes the count does not decrease as the
+parameter grows (more correction, more energy, more impacts); a run that blows up or
+sends fluid out of the domain counts as over-corrected.
+
+1. Bracketing: from `start`, multiply by `grow` until the count reaches the target
+   (upper end); the lower end is the largest trial below the target (0 if none was
+   run: the first trial at 0 is always run to have the uncorrected count).
+2. Bisection (geometric mean, since the coefficients span decades) until the bracket
+   [lo, hi] is narrower than `rtol` relative (hi - lo <= rtol hi), or `max_runs`.
+The result is the upper end hi: the smallest tried value that reaches the target
+count; `exact` says whether some tried value gave exactly the target. Every run keeps
+its own run folder under `out`, and results.csv lists them all.
+
+Serial: each trial is a whole run. `evaluate` can be replaced (e.g. by a Dask-backed
+one, issue 6) without changing the search.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+from .case import CaseError, load_case
+
+
+@dataclass
+class Trial:
+    value: float
+    impacts: int | None    # None: the run blew up or escaped (counts as over-corrected)
+    status: str
+    run_dir: str
+    wall_s: float = 0.0
+    e_injected: float = 0.0
+
+    def reaches(self, target: int) -> bool:
+        return self.impacts is None or self.impacts >= target
+
+
+@dataclass
+class Calibration:
+    param: str
+    target: int
+    lo: float
+    hi: float | None       # None: never reached within max_runs
+    exact: bool
+    trials: list[Trial] = field(default_factory=list)
+
+    @property
+    def value(self) -> float | None:
+        return self.hi
+
+
+def _fmt(v: float) -> str:
+    return f"{v:.6g}"
+
+
+def run_trial(case_path: Path, overrides: list[str], param: str, value: float, out: Path, threads: int | None,
+              impact_kw: dict | None = None) -> Trial:
+    """One whole run with `param` = value, in out/<param>=<value>/; an existing finished
+    run there is read instead of run again."""
+    from .io import read_run
+    from .post import run_impacts
+    from .simulation import Simulation
+
+    run_dir = out / f"{param.split('.')[-1]}_{_fmt(value)}"
+    case = load_case(case_path, [*overrides, f"{param}={value!r}"])
+    if not (run_dir / "run.json").exists() or read_run(run_dir).info.get("status") != "finished":
+        if run_dir.exists():
+            import shutil
+
+            shutil.rmtree(run_dir)  # an unfinished trial: start it again
+        Simulation.from_case(case, threads=threads).run(run_dir)
+    r = read_run(run_dir)
+    status = r.info.get("status", "?")
+    impacts = run_impacts(r, **(impact_kw or {})).count if status == "finished" else None
+    e_inj = float(r.timeseries["e_injected"].iloc[-1]) if "e_injected" in r.timeseries else 0.0
+    return Trial(value, impacts, status, str(run_dir), float(r.info.get("wall_s", 0.0)), e_inj)
+
+
+def calibrate(case_path: str | Path, target: int, param: str = "physics.correction.coef", out: str | Path = ".",
+              overrides: list[str] | None = None, start: float = 1.0, grow: float = 4.0, rtol: float = 0.1,
+              max_runs: int = 12, threads: int | None = None,
+              evaluate: Callable[[float], Trial] | None = None,
+              progress: Callable[[Trial], None] | None = None) -> Calibration:
+    case_path, out = Path(case_path), Path(out)
+    if target < 1:
+        raise CaseError(f"--target-impacts must be >= 1, got {target}")
+    if not (start > 0 and grow > 1 and 0 < rtol < 1):
+        raise CaseError("need start > 0, grow > 1 and 0 < rtol < 1")
+    load_case(case_path, [*(overrides or []), f"{param}={start!r}"])  # fails early on a bad case or param
+    out.mkdir(parents=True, exist_ok=True)
+    ev = evaluate or (lambda v: run_trial(case_path, overrides or [], param, v, out, threads))
+    trials: list[Trial] = []
+
+    def tri(v: float) -> Trial:
+        t = ev(v)
+        trials.append(t)
+        _write_table(out / "results.csv", param, trials)
+        if progress:
+            progress(t)
+        return t
+
+    t0 = tri(0.0)
+    if t0.reaches(target):
+        return Calibration(param, target, 0.0, 0.0, t0.impacts == target, trials)
+    lo, hi, v = 0.0, None, start
+    while hi is None and len(trials) < max_runs:
+        t = tri(v)
+        if t.reaches(target):
+            hi = v
+        else:
+            lo, v = v, v * grow
+    while hi is not None and hi - lo > rtol * hi and len(trials) < max_runs:
+        mid = math.sqrt(lo * hi) if lo > 0 else hi / grow
+        t = tri(mid)
+        if t.reaches(target):
+            hi = mid
+        else:
+            lo = mid
+    exact = any(t.impacts == target for t in trials)
+    return Calibration(param, target, lo, hi, exact, trials)
+
+
+def _write_table(path: Path, param: str, trials: list[Trial]) -> None:
+    with path.open("w", newline="", encoding="utf-8") as fh:
+        w = csv.writer(fh)
+        w.writerow([param, "impacts", "status", "e_injected_J", "wall_s", "run_dir"])
+        for t in sorted(trials, key=lambda t: t.value):
+            w.writerow([t.value, "" if t.impacts is None else t.impacts, t.status, round(t.e_injected, 4),
+                        round(t.wall_s, 1), t.run_dir])

@@ -1,0 +1,122 @@
+"""Dam-break analysis of a run's time series (docs/theory/analysis.md): how many times
+the wave front hits the tank's end walls, and the paper's energy budget (Table 4).
+
+Wall impacts. The signal is the fluid's load on each end wall (time-series columns
+F_xlo, the upstream wall, and F_xhi, the downstream one). Loads are compared with
+F_rest, the hydrostatic thrust on an end wall of the same water at rest,
+F_rest = rho0 g d^2 W / 2 with d = V / (L W) (2D: W = 1, loads per metre). Rules:
+
+1. each load is smoothed by a centred moving average over `window` (0.05 s), so
+   that the chatter of single wall particles does not count;
+2. an impact begins when the smoothed load rises above `high` F_rest (2: the depth at
+   the wall is sqrt(2) times the rest depth, or a dynamic load as large) and ends when
+   it falls below `low` F_rest (1.25); a rise within `min_gap` (0.5 s) of the end of
+   the previous impact on the same wall is the same run-up (a jet falling back);
+3. on the upstream wall nothing counts before the first impact on the downstream
+   wall: until the front has come back, that wall's load is the collapsing column
+   itself, not a wave.
+The count is the number of impacts on both walls that begin by `t_end`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from .impacts import impact_times
+
+G = 9.81
+
+
+def rest_load(volume: float, length: float, width: float = 1.0, rho0: float = 1000.0, g: float = G) -> float:
+    """Hydrostatic thrust (N; 2D: N/m with width 1) of `volume` of water at rest in a
+    tank of floor `length` x `width` on one end wall."""
+    d = volume / (length * width)
+    return 0.5 * rho0 * g * d * d * width
+
+
+def smooth(t, x, window: float) -> np.ndarray:
+    """Centred moving average over `window` seconds of a uniformly sampled signal."""
+    t, x = np.asarray(t, float), np.asarray(x, float)
+    if len(t) < 2 or window <= 0:
+        return x.copy()
+    dt = float(np.median(np.diff(t)))
+    k = max(1, int(round(window / dt)))
+    if k % 2 == 0:
+        k += 1
+    pad = k // 2
+    xp = np.pad(x, pad, mode="edge")
+    return np.convolve(xp, np.ones(k) / k, mode="valid")
+
+
+@dataclass
+class Impacts:
+    count: int
+    times_lo: list[float]   # impact starts on the upstream wall
+    times_hi: list[float]   # ... and on the downstream wall
+    F_rest: float
+    high: float
+    low: float
+
+    @property
+    def times(self) -> list[float]:
+        return sorted(self.times_lo + self.times_hi)
+
+
+def wall_impacts(ts: pd.DataFrame, F_rest: float, high: float = 2.0, low: float = 1.25, window: float = 0.05,
+                 min_gap: float = 0.5, t_end: float | None = None) -> Impacts:
+    """Impacts of the wave front on the two end walls (rules in the module doc)."""
+    if F_rest <= 0:
+        raise ValueError(f"F_rest must be positive, got {F_rest}")
+    for c in ("t", "F_xlo", "F_xhi"):
+        if c not in ts:
+            raise ValueError(f"time series has no column {c!r} (a run from before riada 0.1 wall loads?)")
+    t = ts["t"].to_numpy(float)
+    if t_end is not None:
+        keep = t <= t_end + 1e-9
+        ts, t = ts[keep], t[keep]
+    hi = impact_times(t, smooth(t, ts["F_xhi"], window), high * F_rest, low * F_rest, min_gap)
+    lo_all = impact_times(t, smooth(t, ts["F_xlo"], window), high * F_rest, low * F_rest, min_gap)
+    first = hi[0] if hi else np.inf
+    lo = [x for x in lo_all if x > first]
+    return Impacts(len(hi) + len(lo), lo, hi, F_rest, high * F_rest, low * F_rest)
+
+
+def run_impacts(run, **kw) -> Impacts:
+    """wall_impacts of a read run (riada.read_run) of a dam break in a tank: F_rest
+    from the first tank of the case and the fluid volume (n_fluid dp^dim)."""
+    case = run.case
+    tanks = [w for w in case.get("walls", []) if w.get("kind") == "tank"]
+    if not tanks:
+        raise ValueError(f"{run.path}: the case has no tank, so no end walls to count impacts on")
+    lo, hi = np.asarray(tanks[0]["lo"], float), np.asarray(tanks[0]["hi"], float)
+    dim = int(case["dim"])
+    dp = float(case["physics"]["dp"])
+    n = int(run.info["particles"]["fluid"])
+    L = hi[0] - lo[0]
+    W = hi[1] - lo[1] if dim == 3 else 1.0
+    F_rest = rest_load(n * dp**dim, L, W, float(case["physics"].get("rho0", 1000.0)),
+                       abs(float(case["physics"]["gravity"][-1])))
+    return wall_impacts(run.timeseries, F_rest, **kw)
+
+
+@dataclass
+class EnergyBudget:
+    E0: float               # initial E_kin + E_pot (J)
+    E_end: float
+    E_integral: float       # int_0^T E_total dt (J s), paper Table 4 "Energia total x t"
+    dE_end: float           # Delta E injected by U_corr by T (J)
+    dE_integral: float      # int_0^T Delta E dt (J s), paper Table 4 "Delta Energia x t"
+    T: float
+
+
+def energy_budget(ts: pd.DataFrame) -> EnergyBudget:
+    """The paper's Table 4 quantities from a time series (trapezoidal integrals over
+    its rows, every output.timeseries_interval)."""
+    t = ts["t"].to_numpy(float)
+    E = ts["e_total"].to_numpy(float)
+    dE = ts["e_injected"].to_numpy(float) if "e_injected" in ts else np.zeros_like(t)
+    return EnergyBudget(float(E[0]), float(E[-1]), float(np.trapezoid(E, t)), float(dE[-1]),
+                        float(np.trapezoid(dE, t)), float(t[-1]))
