@@ -187,6 +187,20 @@ def calibrate(case: Annotated[Path, typer.Argument(help="case file (TOML); its r
 
 
 @app.command()
+def report(run_dirs: Annotated[list[Path], typer.Argument(help="run folders")],
+           out_dir: Annotated[Path, typer.Option("--out", help="folder for report.md and its figures")] = Path("report")):
+    """A Markdown page with figures for one or several runs: the paper's tables
+    (particles, times, coefficients, energies, impacts) and figures."""
+    from .report import write_report
+
+    for d in run_dirs:
+        if not (d / "run.json").exists():
+            _fail(f"{d}: not a riada run folder (no run.json)")
+    page = write_report(run_dirs, out_dir)
+    out.print(f"wrote {page}", highlight=False)
+
+
+@app.command()
 def info():
     """Version, build options, backends and threads."""
     out.print(f"riada {__version__}")

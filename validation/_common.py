@@ -1,0 +1,51 @@
+"""Shared helpers of the validation checks (run on demand: pytest -m validation).
+
+Runs are cached under validation/_runs/<name>/ (git-ignored): a check reuses a finished
+run whose resolved case has the same fingerprint and runs the case otherwise. Extra
+case overrides for every check come from the environment variable
+RIADA_VALIDATION_SET, e.g. RIADA_VALIDATION_SET="physics.dp=0.02 run.threads=2".
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+from pathlib import Path
+
+import pandas as pd
+
+import riada
+from riada.run import case_fingerprint, resolved_case
+
+HERE = Path(__file__).resolve().parent
+REPO = HERE.parent
+RUNS = HERE / "_runs"
+
+
+def shared_data(name: str) -> pd.DataFrame:
+    """A reference CSV of ../shared/validation (comment lines start with #)."""
+    for base in (REPO.parent / "shared" / "validation", REPO / "shared" / "validation"):
+        if (base / name).exists():
+            return pd.read_csv(base / name, comment="#")
+    raise FileNotFoundError(f"{name}: the shared validation data (../shared/validation/) is not here")
+
+
+def env_overrides() -> list[str]:
+    return os.environ.get("RIADA_VALIDATION_SET", "").split()
+
+
+def load(case_path: Path, overrides: list[str] | None = None):
+    return riada.load_case(case_path, [*(overrides or []), *env_overrides()])
+
+
+def run_cached(case, name: str, threads: int | None = None) -> riada.io.RunResult:
+    """The finished run of `case` under _runs/<name>/ (run now if absent or different)."""
+    out = RUNS / name
+    fp = case_fingerprint(resolved_case(case))
+    if (out / "run.json").exists():
+        r = riada.read_run(out)
+        if r.info.get("status") == "finished" and r.info.get("fingerprint") == fp and r.info["t"] >= case.run.t_end - 1e-9:
+            return r
+        shutil.rmtree(out)
+    riada.Simulation.from_case(case, threads=threads).run(out)
+    return riada.read_run(out)

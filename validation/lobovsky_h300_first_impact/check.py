@@ -1,0 +1,84 @@
+"""Lobovsky et al. (2014) H300: wave front and first-impact wall pressures (SOURCE.md)."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import riada
+from _common import load, run_cached, shared_data
+from riada.post import front_position, smooth
+
+pytestmark = pytest.mark.validation
+HERE = Path(__file__).resolve().parent
+H, G, RHO = 0.3, 9.81, 1000.0
+X_GATE = 0.60
+BANDS = {"S1": (2.56, 4.46), "S2": (1.82, 2.16), "S3": (1.36, 1.69), "S4": (0.82, 1.24)}
+
+
+def case_on_built_wall():
+    case = load(HERE / "case.toml")
+    x_wall = float(riada.case.build_particles(case).wall_pos[:, 0].max())
+    probes = ", ".join(f'{{name = "{p.name}", at = [{x_wall!r}, {p.at[1]!r}, {p.at[2]!r}]}}' for p in case.output.probes)
+    return load(HERE / "case.toml", [f"output.probes=[{probes}]"])
+
+
+@pytest.fixture(scope="module")
+def run():
+    case = case_on_built_wall()
+    return case, run_cached(case, f"lobovsky_h300_dp{case.physics.dp:g}", threads=case.run.threads)
+
+
+def test_front_against_fig12(run):
+    case, r = run
+    dp = case.physics.dp
+    t = np.array(r.times)
+    x = np.array([front_position(r.snapshot(k)["position"], dp) for k in range(len(t))]) + 0.5 * dp
+    T, X = t * np.sqrt(G / H), (x - X_GATE) / H
+    ref = shared_data("lobovsky2014_wavefront_fig12.csv")
+    ref = ref[(ref["case"] == "H300") & (ref["T"] >= 1.0) & (ref["T"] <= 2.4)]
+    Tr, Xr = ref["T"].to_numpy(), ref["X_from_gate_over_H"].to_numpy()
+    errs = {s: np.sqrt(np.mean(((np.interp(Tr + s, T, X) - Xr) / Xr) ** 2)) for s in np.linspace(-0.3, 0.3, 61)}
+    s_best = min(errs, key=errs.get)
+    m = (T >= 1.0) & (T <= 2.4)
+    slope = np.polyfit(T[m], X[m], 1)[0]
+    print(f"Lobovsky H300 front, dp {dp}: RMS {errs[0.0]:.3f} unshifted, {errs[s_best]:.3f} at dT = {s_best:+.2f}; "
+          f"dX/dT {slope:.3f} (data 1.54, Ritter 2)")
+    assert errs[s_best] < 0.10
+
+
+def test_wall_pressures_against_table_2(run):
+    case, r = run
+    p = r.probes
+    t = p["t"].to_numpy()
+    T = t * np.sqrt(G / H)
+    # 1 ms moving average on the (uneven, every-step) samples: resample at 0.1 ms first
+    tu = np.arange(0.0, t[-1], 1e-4)
+    out, fails = [], []
+    for name, (lo, hi) in BANDS.items():
+        Ps = smooth(tu, np.interp(tu, t, p[f"p_{name}"]) / (RHO * G * H), 1e-3)
+        peak = Ps.max()
+        Tpk = tu[Ps.argmax()] * np.sqrt(G / H)
+        out.append(f"{name} peak {peak:.2f} at T = {Tpk:.2f} (band {lo}-{hi})")
+        if not lo <= peak <= hi:
+            fails.append(name)
+    print(f"Lobovsky H300 pressures, dp {case.physics.dp}: " + "; ".join(out))
+    assert not fails, f"peaks outside the Table 2 band: {fails}"
+
+
+def test_sensor2_plateau(run):
+    case, r = run
+    p = r.probes
+    t = p["t"].to_numpy()
+    tu = np.arange(0.0, t[-1], 1e-4)
+    P2 = smooth(tu, np.interp(tu, t, p["p_S2"]) / (RHO * G * H), 1e-3)
+    Tu = tu * np.sqrt(G / H)
+    onset = Tu[np.argmax(P2 > 0.1)]
+    Ta = Tu - onset + 2.46
+    m = (Ta >= 3.5) & (Ta <= 4.5)
+    plateau = P2[m].mean()
+    ref = shared_data("lobovsky2014_H300_sensor2_percentiles.csv")
+    rm = (ref["T"] >= 3.5) & (ref["T"] <= 4.5)
+    print(f"sensor 2: onset T = {onset:.2f} (experiment 2.46), plateau {plateau:.3f} "
+          f"(experiment median {ref['median'][rm].mean():.3f}, band 0.49-0.71)")
+    assert 0.49 <= plateau <= 0.71
