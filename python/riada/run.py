@@ -90,6 +90,7 @@ class Runner:
         self.dir = RunDir(out)
         self.resolved = resolved_case(case)
         self.fingerprint = case_fingerprint(self.resolved)
+        self.pairs: list[int] = []
 
     # ---- bookkeeping ----
     def _meta(self, wall_s: float) -> dict:
@@ -121,6 +122,7 @@ class Runner:
             self.probes.write(dict(zip(self.probes.columns, row.tolist())))
 
     def _checkpoint(self, wall_s: float) -> None:
+        self.pairs.append(self.sim.count_pairs())  # for interactions/s (paper Tables 2-3)
         write_checkpoint(self.dir.checkpoint, self.sim.get_state(), self._meta(wall_s))
 
     def _info(self, status: str, wall_s: float, steps0: int, t0: float, message: str = "") -> dict:
@@ -135,6 +137,8 @@ class Runner:
                              "particle_steps_per_s": steps * self.sim.n_fluid / self.segment_wall
                              if self.segment_wall > 0 else None},
             "fingerprint": self.fingerprint,
+            # fluid-fluid pairs within 2h + fluid-wall pairs within r0, mean over this segment's checkpoints
+            "pairs_mean": float(np.mean(self.pairs)) if self.pairs else None,
         }
         self.dir.write_info(info)
         return info

@@ -10,6 +10,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+import pytest
 import pandas as pd
 
 from riada.io import read_checkpoint
@@ -39,12 +40,20 @@ def wait_for_time(folder: Path, t: float, proc, timeout=120.0):
     raise AssertionError("timed out")
 
 
-def test_resume_after_sigkill_is_bit_identical(tmp_path):
+# alpha_vor's lagged vorticity and U_corr's injected energy are state too; probes are resampled
+PAPER_MODELS = ["--set", "physics.viscosity=alpha_vor", "--set", "physics.correction.kind=energy",
+                "--set", "physics.correction.coef=0.2", "--set", "output.probe_interval=0.002",
+                "--set", "output.probes=[{name = 'P1', at = [1.6, 0.01]}, {name = 'P2', at = [1.6, 0.05]}]"]
+
+
+@pytest.mark.parametrize("extra", [[], PAPER_MODELS], ids=["default", "paper_models"])
+def test_resume_after_sigkill_is_bit_identical(tmp_path, extra):
     case = CASES / "dam_break_2d.toml"
     ref, killed = tmp_path / "ref", tmp_path / "killed"
-    subprocess.run(riada("run", case, "--out", ref, *ARGS), check=True, capture_output=True)
+    args = [*ARGS, *extra]
+    subprocess.run(riada("run", case, "--out", ref, *args), check=True, capture_output=True)
 
-    p = subprocess.Popen(riada("run", case, "--out", killed, *ARGS), stdout=subprocess.DEVNULL,
+    p = subprocess.Popen(riada("run", case, "--out", killed, *args), stdout=subprocess.DEVNULL,
                          stderr=subprocess.DEVNULL)
     wait_for_time(killed, 0.45, p)
     p.send_signal(signal.SIGKILL)
@@ -53,13 +62,18 @@ def test_resume_after_sigkill_is_bit_identical(tmp_path):
     mid, _ = read_checkpoint(killed / "checkpoint.h5")
     assert 0.0 < mid["t"] < 2.5
 
-    r = subprocess.run(riada("run", case, "--out", killed, *ARGS, "--resume"), capture_output=True, text=True)
+    r = subprocess.run(riada("run", case, "--out", killed, *args, "--resume"), capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     a, _ = read_checkpoint(ref / "checkpoint.h5")
     b, _ = read_checkpoint(killed / "checkpoint.h5")
     assert a["t"] == b["t"] == 2.5 and a["steps"] == b["steps"]
-    for k in ("position", "velocity", "density", "crossed_ever"):
+    for k in ("position", "velocity", "density", "crossed_ever") + (("vorticity",) if extra else ()):
         assert np.array_equal(a[k], b[k]), k
+    assert a["e_injected"] == b["e_injected"] and (a["e_injected"] > 0) == bool(extra)
+    if extra:
+        pa, pb = pd.read_csv(ref / "probes.csv"), pd.read_csv(killed / "probes.csv")
+        assert len(pa) > 1000 and pa["p_P1"].max() > 0
+        pd.testing.assert_frame_equal(pa, pb)
     ta, tb = pd.read_csv(ref / "timeseries.csv"), pd.read_csv(killed / "timeseries.csv")
     cols = [c for c in ta.columns if c != "wall_s"]
     pd.testing.assert_frame_equal(ta[cols], tb[cols])

@@ -21,7 +21,10 @@ def profile_error(dp):
     late = p[p["t"] >= p["t"].iloc[-1] - 0.25]
     z = np.array([pr.at[1] for pr in case.output.probes])
     pm = np.array([late[f"p_{pr.name}"].mean() for pr in case.output.probes])
-    h = r.info["particles"]["fluid"] * dp**2 / WIDTH
+    # the free surface of the settled column: the top particle layer stands for the
+    # water up to dp/2 above it (the lattice's cube around each particle)
+    last = r.snapshot(len(r.frames) - 1)["position"]
+    h = float(last[:, -1].max()) + 0.5 * dp
     ref = RHO * G * (h - z)
     return float(np.sqrt(np.mean(((pm - ref) / (RHO * G * h)) ** 2))), pm / (RHO * G * h), z / h
 
