@@ -49,3 +49,21 @@ def run_cached(case, name: str, threads: int | None = None) -> riada.io.RunResul
         shutil.rmtree(out)
     riada.Simulation.from_case(case, threads=threads).run(out)
     return riada.read_run(out)
+
+
+def save_figure(fig, run: riada.io.RunResult, name: str) -> Path:
+    """Save a check's figure next to its run (validation/_runs/<run>/<name>.png)."""
+    path = run.path / f"{name}.png"
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    print(f"figure: {path}")
+    return path
+
+
+def plt():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as p
+
+    return p

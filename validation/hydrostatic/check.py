@@ -24,7 +24,7 @@ def profile_error(dp):
     # the free surface of the settled column: the top particle layer stands for the
     # water up to dp/2 above it (the lattice's cube around each particle)
     last = r.snapshot(len(r.frames) - 1)["position"]
-    h = float(last[:, -1].max()) + 0.5 * dp
+    h = float(last[:, case.dim - 1].max()) + 0.5 * dp  # snapshots store 3 coordinates
     ref = RHO * G * (h - z)
     return float(np.sqrt(np.mean(((pm - ref) / (RHO * G * h)) ** 2))), pm / (RHO * G * h), z / h
 

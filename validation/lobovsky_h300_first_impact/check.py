@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import riada
-from _common import load, run_cached, shared_data
+from _common import load, plt, run_cached, save_figure, shared_data
 from riada.post import front_position, smooth
 
 pytestmark = pytest.mark.validation
@@ -44,6 +44,15 @@ def test_front_against_fig12(run):
     slope = np.polyfit(T[m], X[m], 1)[0]
     print(f"Lobovsky H300 front, dp {dp}: RMS {errs[0.0]:.3f} unshifted, {errs[s_best]:.3f} at dT = {s_best:+.2f}; "
           f"dX/dT {slope:.3f} (data 1.54, Ritter 2)")
+    p = plt()
+    fig, ax = p.subplots(figsize=(6, 4))
+    ax.plot(T, X, "-", label=f"riada dp = {dp}")
+    allref = shared_data("lobovsky2014_wavefront_fig12.csv")
+    allref = allref[allref["case"] == "H300"]
+    ax.plot(allref["T"], allref["X_from_gate_over_H"], "k.", ms=3, label="Lobovsky et al. (2014) Fig. 12")
+    ax.set(xlabel="T = t sqrt(g/H)", ylabel="X = x_gate / H", xlim=(0, 3), ylim=(0, 3.6), title="H300 wave front")
+    ax.legend()
+    save_figure(fig, r, "front")
     assert errs[s_best] < 0.10
 
 
@@ -63,6 +72,16 @@ def test_wall_pressures_against_table_2(run):
         if not lo <= peak <= hi:
             fails.append(name)
     print(f"Lobovsky H300 pressures, dp {case.physics.dp}: " + "; ".join(out))
+    pl = plt()
+    fig, axs = pl.subplots(4, 1, figsize=(8, 9), sharex=True)
+    for ax, (name, (lo, hi)) in zip(axs, BANDS.items()):
+        Ps = smooth(tu, np.interp(tu, t, p[f"p_{name}"]) / (RHO * G * H), 1e-3)
+        ax.plot(tu * np.sqrt(G / H), Ps, lw=0.8, label=f"riada {name}, 1 ms moving average")
+        ax.axhspan(lo, hi, color="tab:red", alpha=0.15, label="Table 2 peak band (2.5-97.5 %)")
+        ax.set(ylabel="P*", xlim=(2, 6))
+        ax.legend(fontsize=7, loc="upper right")
+    axs[-1].set_xlabel("T = t sqrt(g/H) (not aligned)")
+    save_figure(fig, r, "pressures")
     assert not fails, f"peaks outside the Table 2 band: {fails}"
 
 
@@ -81,4 +100,13 @@ def test_sensor2_plateau(run):
     rm = (ref["T"] >= 3.5) & (ref["T"] <= 4.5)
     print(f"sensor 2: onset T = {onset:.2f} (experiment 2.46), plateau {plateau:.3f} "
           f"(experiment median {ref['median'][rm].mean():.3f}, band 0.49-0.71)")
+    pl = plt()
+    fig, ax = pl.subplots(figsize=(8, 4))
+    ax.fill_between(ref["T"], ref["p2_5"], ref["p97_5"], color="0.8", label="experiment 2.5-97.5 %")
+    ax.plot(ref["T"], ref["median"], "k", lw=0.8, label="experiment median")
+    ax.plot(Ta, P2, lw=0.8, label=f"riada dp = {case.physics.dp}, onset aligned")
+    ax.axvspan(3.5, 4.5, color="tab:green", alpha=0.1, label="plateau window")
+    ax.set(xlabel="T (aligned on the first P* > 0.1)", ylabel="P*", xlim=(2, 6), title="sensor 2 (z = 15 mm)")
+    ax.legend(fontsize=7)
+    save_figure(fig, r, "sensor2")
     assert 0.49 <= plateau <= 0.71

@@ -1,0 +1,42 @@
+"""Impacts in 10 s with and without the calibrated U_corr (SOURCE.md)."""
+
+import os
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from _common import REPO, load, run_cached
+from riada.post import energy_budget, run_impacts
+
+pytestmark = pytest.mark.validation
+HERE = Path(__file__).resolve().parent
+PHYSICAL = {30: 7, 60: 9}
+BASE = ["preset=paper", "physics.viscosity=alpha_vor"]
+
+
+def rows():
+    table = pd.read_csv(HERE / "coefficients.csv", comment="#")
+    dps = [float(x) for x in os.environ.get("RIADA_VALIDATION_DPS", "0.02").split()]
+    return [r for r in table.to_dict("records") if any(abs(r["dp"] - d) < 1e-9 for d in dps)]
+
+
+def run_of(H, dp, kind="none", coef=0.0):
+    case = load(REPO / "cases" / f"lobovsky_h{H}_dp{dp:g}.toml",
+                [*BASE, f"physics.correction.kind={kind}", f"physics.correction.coef={coef!r}"])
+    return run_cached(case, f"impacts_h{H}_dp{dp:g}_{kind}_{coef:g}", threads=case.run.threads)
+
+
+@pytest.mark.parametrize("row", rows(), ids=lambda r: f"H{r['H']}_dp{r['dp']:g}_{r['kind']}")
+def test_calibrated_correction_reaches_the_physical_count(row):
+    H, dp = int(row["H"]), float(row["dp"])
+    plain = run_of(H, dp)
+    corr = run_of(H, dp, row["kind"], float(row["coef"]))
+    n0, n1 = run_impacts(plain), run_impacts(corr)
+    b0, b1 = energy_budget(plain.timeseries), energy_budget(corr.timeseries)
+    print(f"H{H} dp {dp}: uncorrected {n0.count} impacts {[round(t, 2) for t in n0.times]}, "
+          f"E_pi {b0.E0:.3f} J, int E dt {b0.E_integral:.1f} J s; {row['kind']} {row['coef']}: {n1.count} impacts "
+          f"{[round(t, 2) for t in n1.times]}, int E dt {b1.E_integral:.1f} J s, int dE dt {b1.dE_integral:.1f} J s "
+          f"(physical model {PHYSICAL[H]})")
+    assert n0.count < PHYSICAL[H]
+    assert n1.count == PHYSICAL[H]
