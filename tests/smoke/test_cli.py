@@ -28,3 +28,37 @@ def test_schema_lists_every_section_with_defaults():
 def test_check_reports_counts():
     r = cli("check", CASES / "lobovsky_h30_dp0.02.toml")
     assert r.returncode == 0 and "3150" in r.stdout and "23857" in r.stdout
+
+
+def test_schema_lists_the_paper_models():
+    r = cli("schema")
+    for key in ("`physics.viscosity`", "`physics.alpha_vor.c_min`", "`physics.correction.kind`",
+                "`physics.correction.coef`", "`output.probes[].at`", "`output.probe_interval`"):
+        assert key in r.stdout, key
+
+
+def test_run_with_paper_models_and_report(tmp_path):
+    """A short 2D dam break with alpha_vor, U_corr and two probes, then `riada report` on it."""
+    out = tmp_path / "run"
+    r = cli("run", CASES / "dam_break_2d.toml", "--out", out, "--threads", "1", "--t-end", "0.6",
+            "--set", "physics.dp=0.02", "--set", "physics.viscosity=alpha_vor",
+            "--set", "physics.correction.kind=energy", "--set", "physics.correction.coef=0.2",
+            "--set", "output.probes=[{name = 'S1', at = [1.6, 0.01]}, {name = 'S2', at = [1.6, 0.1]}]")
+    assert r.returncode == 0, r.stderr
+    import pandas as pd
+
+    ts = pd.read_csv(out / "timeseries.csv")
+    for col in ("e_injected", "vort_mean", "vort_max", "vort_max_dp", "F_xlo", "F_xhi", "F_floor"):
+        assert col in ts, col
+    assert ts["e_injected"].iloc[-1] > 0 and ts["vort_max"].max() > 0 and ts["F_xhi"].max() > 0
+    pr = pd.read_csv(out / "probes.csv")
+    assert list(pr.columns) == ["t", "p_S1", "p_S2"] and pr["p_S1"].max() > 0  # the front reached the wall
+    rep = tmp_path / "rep"
+    r = cli("report", out, "--out", rep)
+    assert r.returncode == 0, r.stderr
+    page = (rep / "report.md").read_text()
+    assert "| run |" in page and "energy" in page
+    for png in ("energy.png", "vorticity.png", "wall_loads.png", "probes_run.png"):
+        assert (rep / png).stat().st_size > 10_000, png
+    r = cli("report", tmp_path / "nothing", "--out", rep)
+    assert r.returncode == 2 and "not a riada run folder" in r.stderr
