@@ -105,20 +105,18 @@ Solver<Dim, Kernel>::Solver(const SolverParams& p, std::vector<Real> fluid_pos, 
       throw std::invalid_argument(s.str());
     }
   }
-  bcell_start_.resize(static_cast<std::size_t>(grid_.ncells) + 2);
-  if (nb_ > 0) {
-    std::vector<Index> wid(nb_);
+  if (nb_ > 0) {  // sorted by cell for locality
+    std::vector<Index> wid(nb_), wcell_start(static_cast<std::size_t>(grid_.ncells) + 2);
     for (Index i = 0; i < nb_; ++i) wid[i] = i;
-    be::counting_sort(wkey.data(), nb_, grid_.ncells + 1, bcell_start_.data(), wperm.data(), wslot.data(),
+    be::counting_sort(wkey.data(), nb_, grid_.ncells + 1, wcell_start.data(), wperm.data(), wslot.data(),
                       wid.data());
     std::vector<Real> s;
     permute(wall_pos, wperm, nb_, s);
     permute(wall_normal, wperm, nb_, s);
-  } else {
-    for (auto& c : bcell_start_) c = 0;
   }
   wpos_ = std::move(wall_pos);
   wnrm_ = std::move(wall_normal);
+  build_wall_lists();
 
   sort_fluid();
   if (n_active_ != n_) {
@@ -154,7 +152,21 @@ void Solver<Dim, Kernel>::set_params(const SolverParams& p) {
   require(p.lj_r0 > 0 && p.lj_r0 <= 2 * p.h, "lj_r0 must lie in (0, 2h]");
   p_ = p;
   ensure_buffers();
+  if (wall_reach() != wall_reach_) build_wall_lists();
   scan_state();
+}
+
+template <int Dim, class Kernel>
+double Solver<Dim, Kernel>::wall_reach() const {
+  // Lennard-Jones acts within r0; shifting needs the nearest wall normal within 2h
+  return p_.shifting_A > 0 ? std::max(p_.lj_r0, 2.0 * p_.h) : p_.lj_r0;
+}
+
+template <int Dim, class Kernel>
+void Solver<Dim, Kernel>::build_wall_lists() {
+  wall_reach_ = wall_reach();
+  // a little margin: the fluid cell of a particle is found in Real precision
+  wlists_ = neighbors::WallLists::build<Dim>(grid_, wpos_.data(), nb_, wall_reach_ * 1.01 + 1e-6);
 }
 
 template <int Dim, class Kernel>
@@ -230,7 +242,8 @@ void Solver<Dim, Kernel>::gather_rates(bool wall_check, bool shift, bool vort) {
   f.lj = physics::LennardJones::make(Real(p_.lj_D), Real(p_.lj_r0), p_.lj_p1, p_.lj_p2);
   f.grid = grid_;
   f.cell_start = cell_start_.data();
-  f.bcell_start = bcell_start_.data();
+  f.wall_start = wlists_.start.data();
+  f.wall_list = wlists_.walls.data();
   f.fluid = particles::FluidView<Dim>{pos_.data(), vel_.data(), rho_.data(), prho2_.data(),
                                     alpha_.empty() ? nullptr : alpha_.data(), n_};
   f.wall = particles::BoundaryView<Dim>{wpos_.data(), wnrm_.data(), nb_};
@@ -550,7 +563,7 @@ std::int64_t Solver<Dim, Kernel>::count_pairs() {
   const Real supp2 = k.support() * k.support();
   const Real r02 = Real(p_.lj_r0 * p_.lj_r0);
   const neighbors::CellGrid<Dim> g = grid_;
-  const Index *cs = cell_start_.data(), *bcs = bcell_start_.data();
+  const Index *cs = cell_start_.data(), *ws = wlists_.start.data(), *wl = wlists_.walls.data();
   const Real *pos = pos_.data(), *wpos = wpos_.data();
   const Index n = n_, nb = nb_;
   return be::reduce(
@@ -564,10 +577,9 @@ std::int64_t Solver<Dim, Kernel>::count_pairs() {
           for (Index b = b0; b < b1; ++b)
             if (b != a && norm2(ra - particles::load<Dim>(pos, n, b)) < supp2) ++cnt;
         });
-        neighbors::for_each_neighbor_run(g, bcs, c, [&](Index b0, Index b1) {
-          for (Index b = b0; b < b1; ++b)
-            if (norm2(ra - particles::load<Dim>(wpos, nb, b)) < r02) ++cnt;
-        });
+        const Index cell = g.linear(c);
+        for (Index k = ws[cell]; k < ws[cell + 1]; ++k)
+          if (norm2(ra - particles::load<Dim>(wpos, nb, wl[k])) < r02) ++cnt;
         return cnt;
       },
       [](std::int64_t x, std::int64_t y) { return x + y; });
@@ -586,7 +598,7 @@ std::size_t Solver<Dim, Kernel>::bytes_allocated() const {
   auto b = [](const auto& v) { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
   return b(pos_) + b(vel_) + b(rho_) + b(pos0_) + b(vel0_) + b(rho0_) + b(drdt_) + b(dvdt_) + b(drho_) +
          b(dudt_) + b(prho2_) + b(omega2_) + b(gradc_) + b(vort_) + b(alpha_) + b(id_) + b(key_) + b(perm_) + b(slot_) + b(cell_start_) + b(scratch_) +
-         b(iscratch_) + b(behind_) + b(crossed_ever_) + b(wpos_) + b(wnrm_) + b(bcell_start_);
+         b(iscratch_) + b(behind_) + b(crossed_ever_) + b(wpos_) + b(wnrm_) + wlists_.bytes();
 }
 
 template <int Dim, class Kernel>
@@ -646,7 +658,8 @@ void Solver<Dim, Kernel>::refresh_diagnostics() {
   interactions::WallLoads<Dim> wl;
   wl.lj = physics::LennardJones::make(Real(p_.lj_D), Real(p_.lj_r0), p_.lj_p1, p_.lj_p2);
   wl.grid = grid_;
-  wl.bcell_start = bcell_start_.data();
+  wl.wall_start = wlists_.start.data();
+  wl.wall_list = wlists_.walls.data();
   wl.fluid = particles::FluidView<Dim>{pos_.data(), vel_.data(), rho_.data(), nullptr, nullptr, n_};
   wl.wall = particles::BoundaryView<Dim>{wpos_.data(), wnrm_.data(), nb_};
   wl.mass = Real(mass_);

@@ -81,3 +81,38 @@ def test_dam_break_h30_3d_one_second_no_crossing_no_escape():
     # energy: the flow is dissipative and gains nothing from the numerics
     assert d.e_kin + d.e_pot < e0
     assert d.max_v < 2.0 * np.sqrt(9.81 * 0.3) * 1.05  # below Ritter's front speed
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_wall_forces_equal_the_brute_force_sum_over_all_wall_particles(dim):
+    """The static per-cell wall lists (neighbors/wall_lists.hpp) miss no wall particle in
+    range. Fluid at rest at rho0 (p = 0, v = 0: no fluid-fluid force) at random places
+    within r0 of the walls and corners of a closed tank feels exactly the Lennard-Jones
+    sum over every wall particle."""
+    from riada._core import testing as T
+
+    dp = 0.02
+    tank = riada.geometry.Tank(lo=(0.0,) * dim, hi=(0.4,) * dim, open_top=False).snapped(dp)
+    walls, normals = tank.wall_particles(dp / 2)
+    params = PhysicsParams(dp=dp, cs_min=10.0, gravity=(0.0,) * dim, density_filter="none")
+    r0 = params.resolved_lj_r0
+    rng = np.random.default_rng(3)
+    pts = rng.uniform(0.0, 0.4, (3000, dim))
+    # pull one coordinate of each point to within r0 of a wall (the others stay random)
+    axis = rng.integers(0, dim, len(pts))
+    side = rng.integers(0, 2, len(pts))
+    depth = rng.uniform(0.3, 1.0, len(pts)) * r0
+    pts[np.arange(len(pts)), axis] = np.where(side == 0, depth, 0.4 - depth)
+    sim = Simulation(pts, walls, normals, params)
+    sim._solver.evaluate_rates()
+    f = sim.fields
+    acc, pos = f["acceleration"].astype(float), f["position"].astype(float)
+    expect = np.zeros_like(acc)
+    for i, x in enumerate(pos):
+        d = x - walls
+        r = np.linalg.norm(d, axis=1)
+        near = r < r0
+        k = np.array([T.lj_factor(ri, params.lj_D, r0, params.lj_p1, params.lj_p2) for ri in r[near]])
+        expect[i] = (d[near] * k[:, None]).sum(axis=0)
+    err = np.abs(acc - expect).max(axis=1) / (np.abs(expect).max(axis=1) + 1.0)
+    assert err.max() < 1e-3, (err.max(), pos[err.argmax()])

@@ -10,6 +10,7 @@
 
 #include "riada/config.hpp"
 #include "riada/neighbors/cell_grid.hpp"
+#include "riada/neighbors/wall_lists.hpp"
 #include "riada/physics/alpha_vor.hpp"
 #include "riada/physics/shifting.hpp"
 #include "riada/physics/thermo_correction.hpp"
@@ -147,6 +148,8 @@ class Solver {
   void sample_probes();
   void ensure_buffers();
   physics::AlphaVorLopez2010 alpha_vor() const;
+  double wall_reach() const;
+  void build_wall_lists();
   void apply_shift(double dt);
   physics::ShiftingLind2012 shifting() const;
   void update_stage(int stage, double dt);
@@ -181,7 +184,8 @@ class Solver {
   std::vector<std::uint8_t> crossed_ever_;  // by particle id
   // walls, sorted by cell once
   std::vector<Real> wpos_, wnrm_;
-  std::vector<Index> bcell_start_;
+  neighbors::WallLists wlists_;  // per fluid cell, the walls within reach (built once)
+  double wall_reach_ = 0.0;
 };
 
 }  // namespace riada

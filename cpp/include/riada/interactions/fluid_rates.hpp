@@ -38,7 +38,8 @@ struct FluidRates {
   physics::LennardJones lj;
   neighbors::CellGrid<Dim> grid;
   const Index* cell_start;   // fluid cells
-  const Index* bcell_start;  // boundary cells (same grid)
+  const Index* wall_start;   // per fluid cell: its wall list (neighbors/wall_lists.hpp)
+  const Index* wall_list;
   particles::FluidView<Dim> fluid;
   particles::BoundaryView<Dim> wall;
   particles::RatesView<Dim> out;
@@ -109,8 +110,10 @@ struct FluidRates {
     Real best = supp2;
     Index nearest = wall.n;
     Real wall_k = Real(0);
-    neighbors::for_each_neighbor_run(grid, bcell_start, c, [&](Index b0, Index b1) {
-      for (Index b = b0; b < b1; ++b) {
+    {
+      const Index cell = grid.linear(c);
+      for (Index k = wall_start[cell]; k < wall_start[cell + 1]; ++k) {
+        const Index b = wall_list[k];
         const Vec<Dim> rab = ra - wall.r(b);
         const Real r2 = norm2(rab);
         acc += rab * lj.factor(r2);
@@ -120,7 +123,7 @@ struct FluidRates {
           nearest = b;
         }
       }
-    });
+    }
     if (behind) behind[a] = (nearest < wall.n && dot(ra - wall.r(nearest), wall.nrm(nearest)) < Real(0)) ? 1 : 0;
 
     acc += gravity;

@@ -36,7 +36,8 @@ template <int Dim>
 struct WallLoads {
   physics::LennardJones lj;
   neighbors::CellGrid<Dim> grid;
-  const Index* bcell_start;
+  const Index* wall_start;  // per fluid cell: its wall list (neighbors/wall_lists.hpp)
+  const Index* wall_list;
   particles::FluidView<Dim> fluid;
   particles::BoundaryView<Dim> wall;
   Real mass;
@@ -46,17 +47,17 @@ struct WallLoads {
     const Vec<Dim> ra = fluid.r(a);
     int c[Dim] = {};
     grid.coords(ra, c);
-    neighbors::for_each_neighbor_run(grid, bcell_start, c, [&](Index b0, Index b1) {
-      for (Index b = b0; b < b1; ++b) {
-        const Vec<Dim> rab = ra - wall.r(b);
-        const Real k = lj.factor(norm2(rab));
-        if (k == Real(0)) continue;
-        const int bin = wall_bin<Dim>(wall.nrm(b));
-        const int d = bin / 2;
-        // force on the wall = -m k r_ab; its component along -e_d (bin 2d) or +e_d (2d+1)
-        s.f[bin] += double(mass * k) * ((bin & 1) ? -double(rab[d]) : double(rab[d]));
-      }
-    });
+    const Index cell = grid.linear(c);
+    for (Index j = wall_start[cell]; j < wall_start[cell + 1]; ++j) {
+      const Index b = wall_list[j];
+      const Vec<Dim> rab = ra - wall.r(b);
+      const Real k = lj.factor(norm2(rab));
+      if (k == Real(0)) continue;
+      const int bin = wall_bin<Dim>(wall.nrm(b));
+      const int d = bin / 2;
+      // force on the wall = -m k r_ab; its component along -e_d (bin 2d) or +e_d (2d+1)
+      s.f[bin] += double(mass * k) * ((bin & 1) ? -double(rab[d]) : double(rab[d]));
+    }
     return s;
   }
 };
