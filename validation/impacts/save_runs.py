@@ -1,0 +1,40 @@
+"""Copy the evidence of calibration runs into the repository: each trial's time series
+(the columns the impact count and the energy budget use) and run.json, plus the
+calibration's results.csv, under validation/impacts/calibration/<name>/.
+
+    python validation/impacts/save_runs.py NAME CALIBRATION_DIR [RUN_DIR...]   (CALIBRATION_DIR "-": none)
+
+The impact count and energy budget can then be recomputed without the run folders
+(riada.post.wall_impacts on the saved time series, with F_rest from run.json and the
+case)."""
+
+import json
+import shutil
+import sys
+from pathlib import Path
+
+import riada
+
+COLUMNS = ["t", "dt", "cs", "steps", "e_kin", "e_pot", "e_total", "e_injected", "max_v", "vort_mean", "vort_max",
+           "F_xlo", "F_xhi", "F_floor", "n_out"]
+
+
+def save(name: str, cal: Path, extra: list[Path]) -> None:
+    out = Path(__file__).resolve().parent / "calibration" / name
+    out.mkdir(parents=True, exist_ok=True)
+    if (cal / "results.csv").exists():
+        shutil.copy(cal / "results.csv", out / "results.csv")
+    runs = (sorted(p for p in cal.iterdir() if (p / "run.json").exists()) if cal.is_dir() else []) + extra
+    for d in runs:
+        r = riada.read_run(d)
+        ts = r.timeseries[[c for c in COLUMNS if c in r.timeseries]]
+        ts.to_csv(out / f"{d.name}_timeseries.csv", index=False, float_format="%.6g")
+        info = {k: r.info.get(k) for k in ("case", "status", "message", "t", "steps", "wall_s", "threads", "particles")}
+        info["physics"] = {k: r.case["physics"].get(k) for k in ("dp", "viscosity", "correction", "xsph_bounded",
+                                                                 "C_cv", "C_lj", "C_ac", "alpha")}
+        (out / f"{d.name}_run.json").write_text(json.dumps(info, indent=1) + "\n")
+    print(f"saved {len(runs)} runs to {out}")
+
+
+if __name__ == "__main__":
+    save(sys.argv[1], Path(sys.argv[2]), [Path(p) for p in sys.argv[3:]])
