@@ -39,12 +39,15 @@ def load(case_path: Path, overrides: list[str] | None = None):
 
 
 def run_cached(case, name: str, threads: int | None = None) -> riada.io.RunResult:
-    """The finished run of `case` under _runs/<name>/ (run now if absent or different)."""
+    """The run of `case` under _runs/<name>/ (run now if absent, different or cut short).
+    A run that ended early by itself (failed, escaped) is its result too: it is kept."""
     out = RUNS / name
     fp = case_fingerprint(resolved_case(case))
     if (out / "run.json").exists():
         r = riada.read_run(out)
-        if r.info.get("status") == "finished" and r.info.get("fingerprint") == fp and r.info["t"] >= case.run.t_end - 1e-9:
+        status = r.info.get("status")
+        done = status in ("failed", "escaped") or (status == "finished" and r.info["t"] >= case.run.t_end - 1e-9)
+        if done and r.info.get("fingerprint") == fp:
             return r
         shutil.rmtree(out)
     riada.Simulation.from_case(case, threads=threads).run(out)

@@ -38,5 +38,6 @@ def test_calibrated_correction_reaches_the_physical_count(row):
           f"E_pi {b0.E0:.3f} J, int E dt {b0.E_integral:.1f} J s; {row['kind']} {row['coef']}: {n1.count} impacts "
           f"{[round(t, 2) for t in n1.times]}, int E dt {b1.E_integral:.1f} J s, int dE dt {b1.dE_integral:.1f} J s "
           f"(physical model {PHYSICAL[H]})")
-    assert n0.count < PHYSICAL[H]
+    assert plain.info["status"] == "finished" and n0.count < PHYSICAL[H]
+    assert corr.info["status"] == "finished", f"the corrected run {corr.info['status']}: {corr.info['message']}"
     assert n1.count == PHYSICAL[H]
