@@ -112,3 +112,13 @@ def test_rest_load_and_energy_budget():
     b = energy_budget(pd.DataFrame({"t": t, "e_total": 30 - t, "e_injected": 0.5 * t}))
     assert b.E_integral == pytest.approx(250.0) and b.dE_integral == pytest.approx(25.0)
     assert b.E0 == 30 and b.dE_end == pytest.approx(5.0)
+
+
+def test_wall_impacts_alternate_drops_a_second_rise_on_the_same_wall():
+    from riada.post import wall_impacts
+
+    ts = _sloshing_series(4)  # hits: hi 0.65, lo 2.15, hi 3.65, lo 5.15
+    t = ts["t"].to_numpy()
+    ts.loc[(t > 2.9) & (t < 3.1), "F_xlo"] += 60.0  # a splash on the upstream wall, 0.75 s after its hit
+    assert wall_impacts(ts, F_rest=10.0).count == 5
+    assert wall_impacts(ts, F_rest=10.0, alternate=True).count == 4

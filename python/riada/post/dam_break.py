@@ -16,6 +16,11 @@ F_rest = rho0 g d^2 W / 2 with d = V / (L W) (2D: W = 1, loads per metre). Rules
    wall: until the front has come back, that wall's load is the collapsing column
    itself, not a wave.
 The count is the number of impacts on both walls that begin by `t_end`.
+
+With `alternate=True` an impact counts only if the previous counted one was on the other
+wall: a sloshing front runs from one end to the other, so a second rise on the same wall
+(a splash falling back later than `min_gap`) is not a new hit of the front. Off by
+default; both counts are reported in docs/theory/ucorr.md.
 """
 
 from __future__ import annotations
@@ -66,7 +71,7 @@ class Impacts:
 
 
 def wall_impacts(ts: pd.DataFrame, F_rest: float, high: float = 2.0, low: float = 1.25, window: float = 0.05,
-                 min_gap: float = 0.5, t_end: float | None = None) -> Impacts:
+                 min_gap: float = 0.5, t_end: float | None = None, alternate: bool = False) -> Impacts:
     """Impacts of the wave front on the two end walls (rules in the module doc)."""
     if F_rest <= 0:
         raise ValueError(f"F_rest must be positive, got {F_rest}")
@@ -81,6 +86,15 @@ def wall_impacts(ts: pd.DataFrame, F_rest: float, high: float = 2.0, low: float 
     lo_all = impact_times(t, smooth(t, ts["F_xlo"], window), high * F_rest, low * F_rest, min_gap)
     first = hi[0] if hi else np.inf
     lo = [x for x in lo_all if x > first]
+    if alternate:
+        events = sorted([(x, "hi") for x in hi] + [(x, "lo") for x in lo])
+        kept, last = [], None
+        for x, wall in events:
+            if wall != last:
+                kept.append((x, wall))
+                last = wall
+        hi = [x for x, w in kept if w == "hi"]
+        lo = [x for x, w in kept if w == "lo"]
     return Impacts(len(hi) + len(lo), lo, hi, F_rest, high * F_rest, low * F_rest)
 
 
