@@ -37,6 +37,13 @@ void permute(std::vector<T>& field, const std::vector<Index>& perm, Index n, std
   std::swap(field, scratch);
 }
 
+// the paper's two models (constructor and set_params)
+void require_models(const SolverParams& p) {
+  require(p.correction_coef >= 0 && p.correction_v_floor >= 0, "correction_coef and correction_v_floor must be >= 0");
+  require(p.vor_c_max >= p.vor_c_min && p.vor_c_min >= 0 && p.vor_alpha_low >= 0 && p.vor_slope >= 0,
+          "alpha_vor: need 0 <= c_min <= c_max, alpha_low >= 0 and slope >= 0");
+}
+
 struct Sums {
   double a = 0.0, b = 0.0;
 };
@@ -54,9 +61,7 @@ Solver<Dim, Kernel>::Solver(const SolverParams& p, std::vector<Real> fluid_pos, 
   require(p.C_cv > 0 && p.C_f > 0, "C_cv and C_f must be positive");
   require(p.lj_r0 > 0 && p.lj_r0 <= 2 * p.h, "lj_r0 must lie in (0, 2h]");
   require(p.cell_factor >= 1.0, "cell_factor must be >= 1 (cells no smaller than 2h)");
-  require(p.correction_coef >= 0 && p.correction_v_floor >= 0, "correction_coef and correction_v_floor must be >= 0");
-  require(p.vor_c_max >= p.vor_c_min && p.vor_c_min >= 0 && p.vor_alpha_low >= 0 && p.vor_slope >= 0,
-          "alpha_vor: need 0 <= c_min <= c_max, alpha_low >= 0 and slope >= 0");
+  require_models(p);
   for (int d = 0; d < Dim; ++d)
     require(p.domain_hi[d] > p.domain_lo[d], "domain_hi must exceed domain_lo on every axis");
   require(fluid_pos.size() % Dim == 0, "fluid positions: size is not a multiple of dim");
@@ -139,9 +144,7 @@ void Solver<Dim, Kernel>::set_params(const SolverParams& p) {
   require(p.dp == p_.dp && p.h == p_.h && p.rho0 == p_.rho0 && p.gamma == p_.gamma,
           "set_params: dp, h, rho0 and gamma are fixed for the life of a solver");
   require(p.cell_factor == p_.cell_factor, "set_params: cell_factor is fixed for the life of a solver");
-  require(p.correction_coef >= 0 && p.correction_v_floor >= 0, "correction_coef and correction_v_floor must be >= 0");
-  require(p.vor_c_max >= p.vor_c_min && p.vor_c_min >= 0 && p.vor_alpha_low >= 0 && p.vor_slope >= 0,
-          "alpha_vor: need 0 <= c_min <= c_max, alpha_low >= 0 and slope >= 0");
+  require_models(p);
   for (int d = 0; d < 3; ++d)
     require(p.domain_lo[d] == p_.domain_lo[d] && p.domain_hi[d] == p_.domain_hi[d],
             "set_params: the domain box is fixed for the life of a solver");
@@ -357,6 +360,12 @@ void Solver<Dim, Kernel>::set_probes(std::vector<Real> points, double interval, 
 template <int Dim, class Kernel>
 std::vector<double> Solver<Dim, Kernel>::probe_now() {
   sort_fluid();  // cell lists of this state (a stable re-sort of sorted data changes nothing)
+  return probe_values();
+}
+
+template <int Dim, class Kernel>
+std::vector<double> Solver<Dim, Kernel>::probe_values() const {
+  // the cell lists must be those of the current positions (called right after a sort)
   interactions::PressureProbe<Dim, Kernel> pr;
   pr.kernel = Kernel::make(Real(p_.h));
   pr.eos = physics::TaitEOS::make(Real(p_.rho0), Real(cs_), Real(p_.gamma));
@@ -378,7 +387,7 @@ template <int Dim, class Kernel>
 void Solver<Dim, Kernel>::sample_probes() {
   if (n_probe_ == 0 || t_ < probe_next_ - 1e-12 * (1.0 + std::abs(t_))) return;
   probe_samples_.push_back(t_);
-  for (double p : probe_now()) probe_samples_.push_back(p);
+  for (double p : probe_values()) probe_samples_.push_back(p);  // step_once has just sorted
   probe_next_ = probe_interval_ > 0 ? (std::floor(t_ / probe_interval_ + 1e-9) + 1.0) * probe_interval_ : t_;
 }
 

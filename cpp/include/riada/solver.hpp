@@ -146,6 +146,7 @@ class Solver {
   void gather_rates(bool wall_check, bool shift = false, bool vort = false);
   void apply_correction(double dt);
   void sample_probes();
+  std::vector<double> probe_values() const;
   void ensure_buffers();
   physics::AlphaVorLopez2010 alpha_vor() const;
   double wall_reach() const;
