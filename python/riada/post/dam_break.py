@@ -33,6 +33,7 @@ import pandas as pd
 from .impacts import impact_times
 
 G = 9.81
+_trapezoid = getattr(np, "trapezoid", None) or np.trapz  # numpy < 2 has only trapz
 
 
 def rest_load(volume: float, length: float, width: float = 1.0, rho0: float = 1000.0, g: float = G) -> float:
@@ -132,5 +133,5 @@ def energy_budget(ts: pd.DataFrame) -> EnergyBudget:
     t = ts["t"].to_numpy(float)
     E = ts["e_total"].to_numpy(float)
     dE = ts["e_injected"].to_numpy(float) if "e_injected" in ts else np.zeros_like(t)
-    return EnergyBudget(float(E[0]), float(E[-1]), float(np.trapezoid(E, t)), float(dE[-1]),
-                        float(np.trapezoid(dE, t)), float(t[-1]))
+    return EnergyBudget(float(E[0]), float(E[-1]), float(_trapezoid(E, t)), float(dE[-1]),
+                        float(_trapezoid(dE, t)), float(t[-1]))
