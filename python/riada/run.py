@@ -27,6 +27,7 @@ import numpy as np
 
 from . import __version__, _core
 from .case import Case, CaseError
+from .post import front_position
 from .io import PvdSeries, RunDir, TimeSeriesWriter, read_checkpoint, write_checkpoint, write_particles
 from .simulation import Simulation, SimulationError
 
@@ -34,10 +35,12 @@ from .simulation import Simulation, SimulationError
 # Delta E, the kinetic energy U_corr has added since t = 0), vorticity of the last RK
 # stage (alpha_vor only, 1/s, and times dp as in the paper's Fig. 5), and the fluid
 # loads on the walls (N; 2D: per metre of width) facing +x (F_xlo: the upstream end
-# wall), -x (F_xhi: the downstream end wall) and +z (F_floor).
+# wall), -x (F_xhi: the downstream end wall) and +z (F_floor); front_x is the wave-front
+# position along x (riada.post.front_position, over the first tank's floor; empty
+# without a tank).
 TIMESERIES_COLUMNS = ["t", "dt", "cs", "steps", "e_kin", "e_pot", "e_total", "e_injected", "max_v", "rho_mean",
                       "rho_std", "vort_mean", "vort_max", "vort_mean_dp", "vort_max_dp", "F_xlo", "F_xhi", "F_floor",
-                      "n_out", "n_behind_wall", "n_crossed_ever", "wall_s"]
+                      "front_x", "n_out", "n_behind_wall", "n_crossed_ever", "wall_s"]
 _EPS = 1e-9  # relative tolerance on event times
 
 
@@ -91,6 +94,8 @@ class Runner:
         self.resolved = resolved_case(case)
         self.fingerprint = case_fingerprint(self.resolved)
         self.pairs: list[int] = []
+        tanks = [w for w in case.walls if w.kind == "tank"]
+        self.floor = float(tanks[0].lo[-1]) if tanks else None  # for front_x
 
     # ---- bookkeeping ----
     def _meta(self, wall_s: float) -> dict:
@@ -112,6 +117,8 @@ class Runner:
         dp, dim = self.sim.params.dp, self.sim.dim
         d["vort_mean_dp"], d["vort_max_dp"] = diag.vort_mean * dp, diag.vort_max * dp
         d["F_xlo"], d["F_xhi"], d["F_floor"] = diag.wall_load[0], diag.wall_load[1], diag.wall_load[2 * (dim - 1)]
+        if self.floor is not None:
+            d["front_x"] = front_position(self.sim.fields["position"], dp, floor=self.floor)
         d["wall_s"] = round(wall_s, 3)
         self.series.write(d)
 

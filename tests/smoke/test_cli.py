@@ -48,8 +48,9 @@ def test_run_with_paper_models_and_report(tmp_path):
     import pandas as pd
 
     ts = pd.read_csv(out / "timeseries.csv")
-    for col in ("e_injected", "vort_mean", "vort_max", "vort_max_dp", "F_xlo", "F_xhi", "F_floor"):
+    for col in ("e_injected", "vort_mean", "vort_max", "vort_max_dp", "F_xlo", "F_xhi", "F_floor", "front_x"):
         assert col in ts, col
+    assert ts["front_x"].iloc[0] < 0.7 and ts["front_x"].max() > 1.5  # the surge runs to the far wall
     assert ts["e_injected"].iloc[-1] > 0 and ts["vort_max"].max() > 0 and ts["F_xhi"].max() > 0
     pr = pd.read_csv(out / "probes.csv")
     assert list(pr.columns) == ["t", "p_S1", "p_S2"] and pr["p_S1"].max() > 0  # the front reached the wall
