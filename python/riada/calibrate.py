@@ -63,7 +63,7 @@ def _fmt(v: float) -> str:
 
 
 def run_trial(case_path: Path, overrides: list[str], param: str, value: float, out: Path, threads: int | None,
-              impact_kw: dict | None = None) -> Trial:
+              impact_kw: dict | None = None, callback=None) -> Trial:
     """One whole run with `param` = value, in out/<param>=<value>/; an existing finished
     run there is read instead of run again."""
     from .io import read_run
@@ -77,7 +77,7 @@ def run_trial(case_path: Path, overrides: list[str], param: str, value: float, o
             import shutil
 
             shutil.rmtree(run_dir)  # an unfinished trial: start it again
-        Simulation.from_case(case, threads=threads).run(run_dir)
+        Simulation.from_case(case, threads=threads).run(run_dir, callback=callback)
     r = read_run(run_dir)
     status = r.info.get("status", "?")
     impacts = run_impacts(r, **(impact_kw or {})).count if status == "finished" else None
@@ -89,7 +89,7 @@ def calibrate(case_path: str | Path, target: int, param: str = "physics.correcti
               overrides: list[str] | None = None, start: float = 1.0, grow: float = 4.0, rtol: float = 0.1,
               max_runs: int = 12, threads: int | None = None,
               evaluate: Callable[[float], Trial] | None = None,
-              progress: Callable[[Trial], None] | None = None) -> Calibration:
+              progress: Callable[[Trial], None] | None = None, run_callback=None) -> Calibration:
     case_path, out = Path(case_path), Path(out)
     if target < 1:
         raise CaseError(f"--target-impacts must be >= 1, got {target}")
@@ -97,7 +97,7 @@ def calibrate(case_path: str | Path, target: int, param: str = "physics.correcti
         raise CaseError("need start > 0, grow > 1 and 0 < rtol < 1")
     load_case(case_path, [*(overrides or []), f"{param}={start!r}"])  # fails early on a bad case or param
     out.mkdir(parents=True, exist_ok=True)
-    ev = evaluate or (lambda v: run_trial(case_path, overrides or [], param, v, out, threads))
+    ev = evaluate or (lambda v: run_trial(case_path, overrides or [], param, v, out, threads, callback=run_callback))
     trials: list[Trial] = []
 
     def tri(v: float) -> Trial:

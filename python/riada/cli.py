@@ -172,9 +172,17 @@ def calibrate(case: Annotated[Path, typer.Argument(help="case file (TOML); its r
         got = "blew up/escaped" if t.impacts is None else f"{t.impacts} impacts"
         out.print(f"  {param} = {t.value:.6g}: {got} ({t.status}, {t.wall_s:.0f} s wall)", highlight=False)
 
+    last = [0.0]
+
+    def running(p):  # one line a minute during a trial: it is a whole run
+        if time.monotonic() - last[0] >= 60.0:
+            last[0] = time.monotonic()
+            out.print(f"    t = {p.t:.2f} / {p.t_end:g} s, E/E0 = {p.diagnostics.e_total / p.e0:.3f}, "
+                      f"wall {p.wall_s:.0f} s", highlight=False)
+
     try:
         res = run_calibration(case, target_impacts, param, out_dir, set_ or [], start=start, grow=grow, rtol=rtol,
-                              max_runs=max_runs, threads=threads, progress=show)
+                              max_runs=max_runs, threads=threads, progress=show, run_callback=running)
     except CaseError as e:
         _fail(e)
     if res.hi is None:
