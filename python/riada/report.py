@@ -32,8 +32,8 @@ def _row(r) -> dict:
     try:
         im = run_impacts(r)
         impacts, itimes = im.count, ", ".join(f"{t:.2f}" for t in im.times)
-    except ValueError:
-        impacts, itimes = None, ""
+    except ValueError:  # no tank or no wall loads in this run
+        im, impacts, itimes = None, None, ""
     info = r.info
     steps = info.get("steps", 0)
     pairs = info.get("pairs_mean")
@@ -45,7 +45,7 @@ def _row(r) -> dict:
         "threads": info.get("threads"), "viscosity": p.get("viscosity", "constant"),
         "kind": c.get("kind", "none"), "coef": c.get("coef", 0.0), "E_pi": b.E0, "E_end": b.E_end,
         "E_int": b.E_integral, "dE_end": b.dE_end, "dE_int": b.dE_integral, "impacts": impacts,
-        "impact_times": itimes, "status": info.get("status"),
+        "impact_times": itimes, "status": info.get("status"), "_impacts": im,
     }
 
 
@@ -110,22 +110,21 @@ def write_report(run_dirs: list[str | Path], out: str | Path) -> Path:
         save(fig, "vorticity.png", "Vorticity of the fluid particles (alpha_vor runs), and the same times dp.")
 
     # end-wall loads and impacts
-    loads = [r for r in runs if ts_has(r, "F_xhi")]
+    loads = [(r, w["_impacts"]) for r, w in zip(runs, rows) if ts_has(r, "F_xhi")]
     if loads:
         fig, axs = plt.subplots(len(loads), 1, figsize=(12, 2.6 * len(loads)), squeeze=False)
-        for ax, r in zip(axs[:, 0], loads):
+        for ax, (r, im) in zip(axs[:, 0], loads):
             ts = r.timeseries
             ax.plot(ts["t"], ts["F_xlo"], lw=0.7, label="upstream wall F_xlo")
             ax.plot(ts["t"], ts["F_xhi"], lw=0.7, label="downstream wall F_xhi")
-            try:
-                im = run_impacts(r)
+            if im is not None:
                 ax.axhline(im.high, color="k", lw=0.6, ls="--")
                 ax.axhline(im.low, color="k", lw=0.6, ls=":")
                 for t in im.times:
                     ax.axvline(t, color="r", lw=0.8, alpha=0.6)
                 ax.set_title(f"{_label(r)}: {im.count} impacts (red; thresholds dashed/dotted)", fontsize=9)
                 ax.set_ylim(0, max(6 * im.high, 1.0))
-            except ValueError:
+            else:
                 ax.set_title(_label(r), fontsize=9)
             ax.set_ylabel("load (N)")
             ax.legend(fontsize=7, loc="upper right")

@@ -31,7 +31,7 @@ from .post import front_position
 from .io import PvdSeries, RunDir, TimeSeriesWriter, read_checkpoint, write_checkpoint, write_particles
 from .simulation import Simulation, SimulationError
 
-# Time-series columns (docs/user/outputs.md): energies of the fluid (J; e_injected =
+# Time-series columns (README, docs/theory/analysis.md): energies of the fluid (J; e_injected =
 # Delta E, the kinetic energy U_corr has added since t = 0), vorticity of the last RK
 # stage (alpha_vor only, 1/s, and times dp as in the paper's Fig. 5), and the fluid
 # loads on the walls (N; 2D: per metre of width) facing +x (F_xlo: the upstream end
