@@ -60,12 +60,12 @@ def test_wall_pressures_against_table_2(run):
     case, r = run
     p = r.probes
     t = p["t"].to_numpy()
-    T = t * np.sqrt(G / H)
     # 1 ms moving average on the (uneven, every-step) samples: resample at 0.1 ms first
     tu = np.arange(0.0, t[-1], 1e-4)
+    filtered = {name: smooth(tu, np.interp(tu, t, p[f"p_{name}"]) / (RHO * G * H), 1e-3) for name in BANDS}
     out, fails = [], []
     for name, (lo, hi) in BANDS.items():
-        Ps = smooth(tu, np.interp(tu, t, p[f"p_{name}"]) / (RHO * G * H), 1e-3)
+        Ps = filtered[name]
         peak = Ps.max()
         Tpk = tu[Ps.argmax()] * np.sqrt(G / H)
         out.append(f"{name} peak {peak:.2f} at T = {Tpk:.2f} (band {lo}-{hi})")
@@ -75,8 +75,7 @@ def test_wall_pressures_against_table_2(run):
     pl = plt()
     fig, axs = pl.subplots(4, 1, figsize=(8, 9), sharex=True)
     for ax, (name, (lo, hi)) in zip(axs, BANDS.items()):
-        Ps = smooth(tu, np.interp(tu, t, p[f"p_{name}"]) / (RHO * G * H), 1e-3)
-        ax.plot(tu * np.sqrt(G / H), Ps, lw=0.8, label=f"riada {name}, 1 ms moving average")
+        ax.plot(tu * np.sqrt(G / H), filtered[name], lw=0.8, label=f"riada {name}, 1 ms moving average")
         ax.axhspan(lo, hi, color="tab:red", alpha=0.15, label="Table 2 peak band (2.5-97.5 %)")
         ax.set(ylabel="P*", xlim=(2, 6))
         ax.legend(fontsize=7, loc="upper right")
