@@ -23,7 +23,10 @@ if(OpenMP_CXX_FOUND)
   target_link_libraries(riada_engine PUBLIC OpenMP::OpenMP_CXX)
 endif()
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  target_compile_options(riada_engine PRIVATE -Wall -Wextra)
+  # -fno-math-errno: sqrt vectorizes (nothing reads errno); hidden visibility: the
+  # engine's inline functions are not interposable, so the compiler inlines them
+  target_compile_options(riada_engine PRIVATE -Wall -Wextra -fno-math-errno -fno-semantic-interposition)
+  set_target_properties(riada_engine PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
   if(RIADA_NATIVE)
     target_compile_options(riada_engine PUBLIC -march=native)
   endif()

@@ -7,6 +7,11 @@ fluid particle; writes the same as JSON. Numbers, not a pass/fail test.
 
     python benchmarks/bench_dambreak.py                      # dp 0.02 and 0.01, 1 and 2 threads
     python benchmarks/bench_dambreak.py --dp 0.01 --threads 2 --repeat 5
+    python benchmarks/bench_dambreak.py --model basic       # without alpha_vor and U_corr
+
+The default model is the one the performance issue measures: the riada preset plus
+alpha_vor and U_corr (kind "energy", the H30 dp 0.02 calibrated C_E), so that every
+functor of the paper's model is in the timed loop.
 """
 
 from __future__ import annotations
@@ -53,10 +58,17 @@ def window(sim, threads: int, t_span: float, pairs: int) -> dict:
     }
 
 
-def measure(dp: float, threads: list[int], repeat: int, t_start: float, t_span: float) -> list[dict]:
+MODELS = {
+    "paper": {"viscosity": "alpha_vor", "correction": {"kind": "energy", "coef": 0.298}},
+    "basic": {},
+}
+
+
+def measure(dp: float, threads: list[int], repeat: int, t_start: float, t_span: float,
+            model: str = "paper") -> list[dict]:
     """Warm one simulation up to t_start, then alternate the thread counts over
     `repeat` consecutive windows each, so that their ratio is measured in one run."""
-    sim = riada.setups.lobovsky_dam_break(H=0.3, dp=dp, dim=3, threads=max(threads))
+    sim = riada.setups.lobovsky_dam_break(H=0.3, dp=dp, dim=3, threads=max(threads), **MODELS[model])
     sim.advance(t_start)  # into the flow: the front is running, cs is ~10 max|v|
     pairs = sim.count_pairs()
     runs = {th: [] for th in threads}
@@ -66,7 +78,7 @@ def measure(dp: float, threads: list[int], repeat: int, t_start: float, t_span: 
     rows = []
     for th, rs in runs.items():
         row = {k: statistics.median(r[k] for r in rs) for k in rs[0] if isinstance(rs[0][k], float)}
-        row.update({"dp": dp, "threads": th, "repeats": repeat, "n_fluid": sim.n_fluid,
+        row.update({"dp": dp, "threads": th, "model": model, "repeats": repeat, "n_fluid": sim.n_fluid,
                     "n_boundary": sim.diagnostics.n_boundary, "pairs_per_eval": pairs,
                     "windows": [r["t_window"] for r in rs], "steps": [r["steps"] for r in rs],
                     "engine_bytes": sim.bytes_allocated,
@@ -83,12 +95,14 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=3, help="windows per thread count; the median is reported")
     ap.add_argument("--t-start", type=float, default=0.1, help="simulated time before measuring (s)")
     ap.add_argument("--t-span", type=float, default=None, help="simulated time measured (s)")
+    ap.add_argument("--model", choices=sorted(MODELS), default="paper",
+                    help="paper: alpha_vor + U_corr (default); basic: constant alpha, no correction")
     ap.add_argument("--out", type=Path, default=Path(__file__).parent / "results" / "dambreak.json")
     args = ap.parse_args()
     rows = []
     for dp in args.dp:
         span = args.t_span or (0.05 if dp >= 0.015 else 0.01)
-        for med in measure(dp, args.threads, args.repeat, args.t_start, span):
+        for med in measure(dp, args.threads, args.repeat, args.t_start, span, args.model):
             rows.append(med)
             print(f"dp={dp:<6} threads={med['threads']}  n={med['n_fluid']:>6}+{med['n_boundary']:<6} "
                   f"force evals/s {med['force_evals_per_s']:.3g}  particle-steps/s {med['particle_steps_per_s']:.3g}  "

@@ -110,6 +110,7 @@ void bind_solver(nb::module_& m, const char* name) {
       .def("set_time", &S::set_time, "t"_a)
       .def_prop_ro("steps", &S::steps)
       .def("set_steps", &S::set_steps, "n"_a)
+      .def("_set_direct_gather", &S::set_direct_gather, "on"_a, "tests: use the direct pair walk instead of the CPU vector walk")
       .def_prop_ro("bytes_allocated", &S::bytes_allocated)
       .def_prop_ro("grid_shape", [](S& s) {
         std::vector<int> v(s.grid().n, s.grid().n + Dim);

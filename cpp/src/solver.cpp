@@ -234,6 +234,29 @@ physics::AlphaVorLopez2010 Solver<Dim, Kernel>::alpha_vor() const {
 }
 
 template <int Dim, class Kernel>
+void Solver<Dim, Kernel>::run_gather(const interactions::FluidRates<Dim, Kernel>& f) const {
+  const Index n = n_active_;
+  if (direct_gather_) {  // the reference walk (tests)
+    be::parallel_for_dynamic(n, [&](std::int64_t a) { f(static_cast<Index>(a)); });
+    return;
+  }
+  // one vector loop per set of optional terms (interactions/fluid_rates.hpp)
+  const interactions::Features ft = f.features();
+  auto go = [&]<bool A, bool V, bool X>() {
+    be::parallel_for_dynamic(n, [&](std::int64_t a) {
+      f.template eval<interactions::StaticFeatures<A, V, X>>(static_cast<Index>(a));
+    });
+  };
+  if (ft.extras) {
+    if (ft.alpha) ft.vort ? go.template operator()<true, true, true>() : go.template operator()<true, false, true>();
+    else ft.vort ? go.template operator()<false, true, true>() : go.template operator()<false, false, true>();
+  } else {
+    if (ft.alpha) ft.vort ? go.template operator()<true, true, false>() : go.template operator()<true, false, false>();
+    else ft.vort ? go.template operator()<false, true, false>() : go.template operator()<false, false, false>();
+  }
+}
+
+template <int Dim, class Kernel>
 void Solver<Dim, Kernel>::gather_rates(bool wall_check, bool shift, bool vort) {
   interactions::FluidRates<Dim, Kernel> f;
   const Real h = Real(p_.h);
@@ -267,7 +290,7 @@ void Solver<Dim, Kernel>::gather_rates(bool wall_check, bool shift, bool vort) {
   f.inv_C_lj2 = p_.C_lj > 0 ? Real(1.0 / (p_.C_lj * p_.C_lj)) : Real(0);
   f.inv_C_ac2 = p_.C_ac > 0 ? Real(1.0 / (p_.C_ac * p_.C_ac)) : Real(0);
   f.behind = wall_check ? behind_.data() : nullptr;
-  be::parallel_for_dynamic(n_active_, [&](std::int64_t a) { f(static_cast<Index>(a)); });
+  run_gather(f);
   if (wall_check)  // behind-wall flags of this state -> ids that ever crossed
     for (Index i = 0; i < n_active_; ++i)
       if (behind_[i]) crossed_ever_[id_[i]] = 1;

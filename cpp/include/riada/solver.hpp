@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "riada/config.hpp"
+#include "riada/interactions/fluid_rates.hpp"
 #include "riada/neighbors/cell_grid.hpp"
 #include "riada/neighbors/wall_lists.hpp"
 #include "riada/physics/alpha_vor.hpp"
@@ -139,11 +140,14 @@ class Solver {
   void set_time(double t) { t_ = t; }
   std::int64_t steps() const { return steps_; }
   void set_steps(std::int64_t n) { steps_ = n; }
+  // Use the direct pair walk instead of the CPU vector walk (tests compare the two).
+  void set_direct_gather(bool on) { direct_gather_ = on; }
 
  private:
   void sort_fluid();
   void compute_stage_fields();  // p/rho^2 and, with alpha_vor, alpha from the lagged vorticity
   void gather_rates(bool wall_check, bool shift = false, bool vort = false);
+  void run_gather(const interactions::FluidRates<Dim, Kernel>& f) const;
   void apply_correction(double dt);
   void sample_probes();
   std::vector<double> probe_values() const;
@@ -163,6 +167,7 @@ class Solver {
   SolverParams p_;
   neighbors::CellGrid<Dim> grid_;
   Index n_ = 0, nb_ = 0, n_active_ = 0;
+  bool direct_gather_ = false;
   double t_ = 0.0, dt_ = 0.0, cs_ = 0.0, max_v_ = 0.0, mass_ = 0.0;
   std::int64_t steps_ = 0, nonfinite_ = 0;
   Diagnostics diag_;

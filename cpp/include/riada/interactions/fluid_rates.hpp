@@ -14,8 +14,21 @@
 // alpha_vor is on, the vorticity omega_a (physics/alpha_vor.hpp) that sets alpha_a for
 // the next stage (the alpha of this stage comes in through fluid.alpha).
 // with P = p / rho^2. Writes only particle a (house rule 2).
+//
+// The pair formula is written once (`pair`). Two traversals use it:
+//  * operator()(a): the direct walk, one pair at a time (device code, and the
+//    reference the CPU path is tested against);
+//  * eval<Feat>(a): the CPU walk (docs/theory/performance.md). The candidates of each
+//    cell run are filtered by distance in a vector loop into a short list of hits,
+//    and the pair formula is then evaluated over the hits in a `#pragma omp simd`
+//    loop: branch-free, gathered loads, lane-wise partial sums. Feat fixes at compile
+//    time which optional terms are on, so that the vector loop carries none it does
+//    not need.
 #pragma once
 
+#include <cstddef>
+
+#include "riada/backend/hit_filter.hpp"
 #include "riada/config.hpp"
 #include "riada/neighbors/cell_grid.hpp"
 #include "riada/particles/fields.hpp"
@@ -28,6 +41,35 @@
 #include "riada/physics/xsph.hpp"
 
 namespace riada::interactions {
+
+// Which optional pair terms are on. `extras` gates the rarely used options
+// (delta-SPH, artificial pressure, shifting), each then checked at run time.
+struct Features {
+  bool alpha;   // per-particle alpha (alpha_vor)
+  bool vort;    // vorticity wanted
+  bool extras;  // delta-SPH, tensile or shifting may be on
+};
+
+// The same, fixed at compile time (the CPU path instantiates one loop per set).
+template <bool Alpha, bool Vort, bool Extras>
+struct StaticFeatures {
+  static constexpr bool alpha = Alpha, vort = Vort, extras = Extras;
+};
+
+// Everything summed over the neighbours b of a; one pair's share has the same form.
+// Vector sums keep 3 components in 2D as well (the third stays 0).
+struct PairSums {
+  Real cont = Real(0), diff = Real(0), xs_S = Real(0), divr = Real(0);
+  Real acc[3] = {}, xs[3] = {}, D[3] = {}, gradc[3] = {};
+  Real curl[3] = {};
+  RIADA_HD PairSums& operator+=(const PairSums& o) {
+    cont += o.cont, diff += o.diff, xs_S += o.xs_S, divr += o.divr;
+    for (int d = 0; d < 3; ++d) {
+      acc[d] += o.acc[d], xs[d] += o.xs[d], D[d] += o.D[d], gradc[d] += o.gradc[d], curl[d] += o.curl[d];
+    }
+    return *this;
+  }
+};
 
 template <int Dim, class Kernel>
 struct FluidRates {
@@ -53,60 +95,147 @@ struct FluidRates {
   // normal says a is on the solid side.
   std::uint8_t* behind;
 
+  // The features this functor's settings ask for.
+  RIADA_HD Features features() const {
+    return Features{fluid.alpha != nullptr, out.vort != nullptr,
+                    use_delta || tensile.eps > Real(0) || out.gradc != nullptr};
+  }
+
+  // State of particle a that every one of its pairs reads.
+  struct Self {
+    Vec<Dim> r, v;
+    Real rho, P, alpha;
+    Index a;
+  };
+  RIADA_HD Self self(Index a) const {
+    return Self{fluid.r(a), fluid.v(a), fluid.rho[a], fluid.prho2[a], fluid.alpha ? fluid.alpha[a] : alpha, a};
+  }
+
+  // One pair (a, b) with |r_ab| < 2h: its share of every sum.
+  template <class Feat>
+  RIADA_HD PairSums pair(const Self& A, Index b, const Feat& feat) const {
+    PairSums t;
+    const Vec<Dim> rab = A.r - fluid.r(b);
+    const Real r2 = norm2(rab);
+    const Real r = sqrt(r2);
+    const Real F = kernel.f(r);  // grad_a W_ab = F r_ab
+    const Real w = kernel.w(r);
+    const Vec<Dim> vab = A.v - fluid.v(b);
+    const Real vr = dot(vab, rab);
+    const Real rho_b = fluid.rho[b];
+    const Real rhobar = Real(0.5) * (A.rho + rho_b);
+    const Real alpha_ab = feat.alpha ? Real(0.5) * (A.alpha + fluid.alpha[b]) : alpha;
+    const Real pi = visc.pi_ab(vr, r2, alpha_ab, cs, rhobar);
+    const Real P_b = fluid.prho2[b];
+    Real R = Real(0);
+    if (feat.extras && tensile.eps > Real(0)) R = tensile.term(A.P, P_b, w);
+    const Real mF = mass * F;
+    const Real fp = -mF * (A.P + P_b + R + pi);
+    const Real xw = xsph.weight(mass, rhobar, w);  // eps m W / rhobar
+    t.cont = mF * vr;
+    t.xs_S = mass / rhobar * w;
+    for (int d = 0; d < Dim; ++d) {
+      t.acc[d] = fp * rab[d];
+      t.xs[d] = -xw * vab[d];  // v_ba = -v_ab
+      t.D[d] = mF * rab[d];
+    }
+    if (feat.vort) {
+      physics::CurlSum<Dim> curl;
+      curl.add(mass / rho_b, vab, rab * F);
+      for (int d = 0; d < 3; ++d) t.curl[d] = curl.c[d];
+    }
+    if (feat.extras) {
+      if (use_delta) t.diff = delta.term(A.rho, rho_b, r2 * F, r2, mass / rho_b);
+      if (out.gradc) {
+        const Real V_b = mass / rho_b;
+        const Real sw = shifting.weight(V_b, w) * F;
+        for (int d = 0; d < Dim; ++d) t.gradc[d] = sw * rab[d];
+        t.divr = -V_b * F * r2;
+      }
+    }
+    return t;
+  }
+
+  // Direct walk (device code; the reference for eval).
   RIADA_HD void operator()(Index a) const {
-    const Vec<Dim> ra = fluid.r(a);
-    const Vec<Dim> va = fluid.v(a);
-    const Real rho_a = fluid.rho[a];
-    const Real P_a = fluid.prho2[a];
-    const Real alpha_a = fluid.alpha ? fluid.alpha[a] : alpha;
+    const Self A = self(a);
+    const Features feat = features();
     const Real supp2 = kernel.support() * kernel.support();
-
     int c[Dim] = {};
-    grid.coords(ra, c);
-
-    Real cont = Real(0), diff = Real(0);
-    Vec<Dim> acc = Vec<Dim>::zero();
-    Vec<Dim> xs = Vec<Dim>::zero();
-    Real xs_S = Real(0);  // sum_b (m/rhobar) W_ab, for the XSPH bound
-    Vec<Dim> D = Vec<Dim>::zero();
-    Vec<Dim> gradc = Vec<Dim>::zero();
-    Real divr = Real(0);
-    const bool want_shift = out.gradc != nullptr;
-    const bool want_vort = out.vort != nullptr;
-    physics::CurlSum<Dim> curl;
-
+    grid.coords(A.r, c);
+    PairSums s;
     neighbors::for_each_neighbor_run(grid, cell_start, c, [&](Index b0, Index b1) {
       for (Index b = b0; b < b1; ++b) {
-        if (b == a) continue;
-        const Vec<Dim> rab = ra - fluid.r(b);
-        const Real r2 = norm2(rab);
-        if (r2 >= supp2) continue;
-        const Real r = sqrt(r2);
-        const Real F = kernel.f(r);  // grad_a W_ab = F r_ab
-        const Vec<Dim> vab = va - fluid.v(b);
-        const Real vr = dot(vab, rab);
-        const Real rho_b = fluid.rho[b];
-        cont += mass * F * vr;
-        D += rab * (mass * F);
-        if (use_delta) diff += delta.term(rho_a, rho_b, r2 * F, r2, mass / rho_b);
-        const Real rhobar = Real(0.5) * (rho_a + rho_b);
-        const Real alpha_ab = fluid.alpha ? Real(0.5) * (alpha_a + fluid.alpha[b]) : alpha;
-        const Real pi = visc.pi_ab(vr, r2, alpha_ab, cs, rhobar);
-        const Real P_b = fluid.prho2[b];
-        const Real w = kernel.w(r);
-        const Real R = tensile.eps > Real(0) ? tensile.term(P_a, P_b, w) : Real(0);
-        acc -= rab * (mass * (P_a + P_b + R + pi) * F);
-        xs -= vab * xsph.weight(mass, rhobar, w);  // v_ba = -v_ab
-        xs_S += mass / rhobar * w;
-        if (want_vort) curl.add(mass / rho_b, vab, rab * F);
-        if (want_shift) {
-          const Real V_b = mass / rho_b;
-          gradc += rab * (shifting.weight(V_b, w) * F);
-          divr -= V_b * F * r2;
-        }
+        if (b == a || norm2(A.r - fluid.r(b)) >= supp2) continue;
+        s += pair(A, b, feat);
       }
     });
+    finish(A, c, s);
+  }
 
+#if !defined(__CUDACC__)
+  static constexpr int kChunk = 64;   // candidates filtered per vector loop
+  static constexpr int kHits = 256;   // hits evaluated per vector loop
+
+  // CPU walk: the same sums as operator(), in another order (lane-wise partial sums).
+  template <class Feat>
+  void eval(Index a) const {
+    const Self A = self(a);
+    const Feat feat{};
+    const Real supp2 = kernel.support() * kernel.support();
+    int c[Dim] = {};
+    grid.coords(A.r, c);
+    PairSums s;
+    Index hit[kHits + 16];  // + 16: the filter stores whole vectors
+    int nh = 0;
+    const Index n = fluid.n;
+    neighbors::for_each_neighbor_run(grid, cell_start, c, [&](Index b0, Index b1) {
+      for (Index s0 = b0; s0 < b1; s0 += kChunk) {
+        const int len = static_cast<int>(b1 - s0 < Index(kChunk) ? b1 - s0 : Index(kChunk));
+        if (nh + len > kHits) {
+          add_hits(A, hit, nh, feat, s);
+          nh = 0;
+        }
+        nh = backend::filter_hits<Dim>(fluid.pos, n, s0, len, A.r.c, supp2, a, hit, nh);
+      }
+    });
+    add_hits(A, hit, nh, feat, s);
+    finish(A, c, s);
+  }
+
+  template <class Feat>
+  void add_hits(const Self& A, const Index* hit, int nh, const Feat& feat, PairSums& s) const {
+    Real cont = 0, diff = 0, xs_S = 0, divr = 0;
+    Real a0 = 0, a1 = 0, a2 = 0, x0 = 0, x1 = 0, x2 = 0, D0 = 0, D1 = 0, D2 = 0;
+    Real g0 = 0, g1 = 0, g2 = 0, c0 = 0, c1 = 0, c2 = 0;
+#pragma omp simd reduction(+ : cont, diff, xs_S, divr, a0, a1, a2, x0, x1, x2, D0, D1, D2, g0, g1, g2, c0, c1, c2)
+    for (int k = 0; k < nh; ++k) {
+      const PairSums t = pair(A, hit[k], feat);
+      cont += t.cont, diff += t.diff, xs_S += t.xs_S, divr += t.divr;
+      a0 += t.acc[0], a1 += t.acc[1], a2 += t.acc[2];
+      x0 += t.xs[0], x1 += t.xs[1], x2 += t.xs[2];
+      D0 += t.D[0], D1 += t.D[1], D2 += t.D[2];
+      g0 += t.gradc[0], g1 += t.gradc[1], g2 += t.gradc[2];
+      c0 += t.curl[0], c1 += t.curl[1], c2 += t.curl[2];
+    }
+    PairSums p;
+    p.cont = cont, p.diff = diff, p.xs_S = xs_S, p.divr = divr;
+    p.acc[0] = a0, p.acc[1] = a1, p.acc[2] = a2;
+    p.xs[0] = x0, p.xs[1] = x1, p.xs[2] = x2;
+    p.D[0] = D0, p.D[1] = D1, p.D[2] = D2;
+    p.gradc[0] = g0, p.gradc[1] = g1, p.gradc[2] = g2;
+    p.curl[0] = c0, p.curl[1] = c1, p.curl[2] = c2;
+    s += p;
+  }
+#endif
+
+  // The walls of a's cell (Lennard-Jones, the spring frequency, the behind-wall
+  // check) and the outputs of particle a.
+  RIADA_HD void finish(const Self& A, const int* c, const PairSums& s) const {
+    const Index a = A.a;
+    Vec<Dim> acc, xs, D;
+    for (int d = 0; d < Dim; ++d) acc[d] = s.acc[d], xs[d] = s.xs[d], D[d] = s.D[d];
+    const Real supp2 = kernel.support() * kernel.support();
     Real best = supp2;
     Index nearest = wall.n;
     Real wall_k = Real(0);
@@ -114,7 +243,7 @@ struct FluidRates {
       const Index cell = grid.linear(c);
       for (Index k = wall_start[cell]; k < wall_start[cell + 1]; ++k) {
         const Index b = wall_list[k];
-        const Vec<Dim> rab = ra - wall.r(b);
+        const Vec<Dim> rab = A.r - wall.r(b);
         const Real r2 = norm2(rab);
         acc += rab * lj.factor(r2);
         wall_k += lj.stiffness(r2);
@@ -124,21 +253,23 @@ struct FluidRates {
         }
       }
     }
-    if (behind) behind[a] = (nearest < wall.n && dot(ra - wall.r(nearest), wall.nrm(nearest)) < Real(0)) ? 1 : 0;
+    if (behind) behind[a] = (nearest < wall.n && dot(A.r - wall.r(nearest), wall.nrm(nearest)) < Real(0)) ? 1 : 0;
 
     acc += gravity;
-    if (damping > Real(0)) acc -= va * damping;
+    if (damping > Real(0)) acc -= A.v * damping;
     particles::store<Dim>(out.dvdt, out.n, a, acc);
-    particles::store<Dim>(out.drdt, out.n, a, va + xs * xsph.scale(xs_S));
-    out.drho[a] = cont + diff;
-    if (out.dudt) out.dudt[a] = P_a * cont;
-    if (want_vort) out.vort[a] = curl.magnitude();
-    if (want_shift) {
+    particles::store<Dim>(out.drdt, out.n, a, A.v + xs * xsph.scale(s.xs_S));
+    out.drho[a] = s.cont + s.diff;
+    if (out.dudt) out.dudt[a] = A.P * s.cont;
+    if (out.vort) out.vort[a] = sqrt(s.curl[0] * s.curl[0] + s.curl[1] * s.curl[1] + s.curl[2] * s.curl[2]);
+    if (out.gradc) {
+      Vec<Dim> gradc;
+      for (int d = 0; d < Dim; ++d) gradc[d] = s.gradc[d];
       const Vec<Dim> wall_n = nearest < wall.n ? wall.nrm(nearest) : Vec<Dim>::zero();  // a wall within 2h
-      particles::store<Dim>(out.gradc, out.n, a, shifting.used_gradient(gradc, D, divr, wall_n));
+      particles::store<Dim>(out.gradc, out.n, a, shifting.used_gradient(gradc, D, s.divr, wall_n));
     }
     if (out.omega2) {
-      const Real w_ac = cs * cs * norm2(D) / (rho_a * rho_a) * inv_C_ac2;
+      const Real w_ac = cs * cs * norm2(D) / (A.rho * A.rho) * inv_C_ac2;
       const Real w_lj = wall_k * inv_C_lj2;
       out.omega2[a] = w_ac > w_lj ? w_ac : w_lj;
     }

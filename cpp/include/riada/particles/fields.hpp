@@ -12,13 +12,13 @@ namespace riada::particles {
 template <int Dim>
 RIADA_HD Vec<Dim> load(const Real* field, Index n, Index i) {
   Vec<Dim> v;
-  for (int d = 0; d < Dim; ++d) v[d] = field[d * n + i];
+  for (int d = 0; d < Dim; ++d) v[d] = field[static_cast<std::size_t>(d) * n + i];
   return v;
 }
 
 template <int Dim>
 RIADA_HD void store(Real* field, Index n, Index i, const Vec<Dim>& v) {
-  for (int d = 0; d < Dim; ++d) field[d * n + i] = v[d];
+  for (int d = 0; d < Dim; ++d) field[static_cast<std::size_t>(d) * n + i] = v[d];
 }
 
 // Read-only state of the fluid at one RK stage, sorted by cell.
