@@ -111,22 +111,42 @@ struct FluidRates {
     return Self{fluid.r(a), fluid.v(a), fluid.rho[a], fluid.prho2[a], fluid.alpha ? fluid.alpha[a] : alpha, a};
   }
 
+  // One pointer per field component, indexed by a plain int: the vector loop then
+  // gathers with 32-bit indices (vgatherdps) instead of widening each index.
+  struct Cols {
+    const Real* r[Dim];
+    const Real* v[Dim];
+    const Real *rho, *P, *alpha;
+  };
+  RIADA_HD Cols cols() const {
+    Cols C;
+    for (int d = 0; d < Dim; ++d) {
+      C.r[d] = fluid.pos + static_cast<std::size_t>(d) * fluid.n;
+      C.v[d] = fluid.vel + static_cast<std::size_t>(d) * fluid.n;
+    }
+    C.rho = fluid.rho, C.P = fluid.prho2, C.alpha = fluid.alpha;
+    return C;
+  }
+
   // One pair (a, b) with |r_ab| < 2h: its share of every sum.
   template <class Feat>
-  RIADA_HD PairSums pair(const Self& A, Index b, const Feat& feat) const {
+  RIADA_HD PairSums pair(const Self& A, const Cols& C, int b, const Feat& feat) const {
     PairSums t;
-    const Vec<Dim> rab = A.r - fluid.r(b);
+    Vec<Dim> rab, vab;
+    for (int d = 0; d < Dim; ++d) {
+      rab[d] = A.r[d] - C.r[d][b];
+      vab[d] = A.v[d] - C.v[d][b];
+    }
     const Real r2 = norm2(rab);
     const Real r = sqrt(r2);
     const Real F = kernel.f(r);  // grad_a W_ab = F r_ab
     const Real w = kernel.w(r);
-    const Vec<Dim> vab = A.v - fluid.v(b);
     const Real vr = dot(vab, rab);
-    const Real rho_b = fluid.rho[b];
+    const Real rho_b = C.rho[b];
     const Real rhobar = Real(0.5) * (A.rho + rho_b);
-    const Real alpha_ab = feat.alpha ? Real(0.5) * (A.alpha + fluid.alpha[b]) : alpha;
+    const Real alpha_ab = feat.alpha ? Real(0.5) * (A.alpha + C.alpha[b]) : alpha;
     const Real pi = visc.pi_ab(vr, r2, alpha_ab, cs, rhobar);
-    const Real P_b = fluid.prho2[b];
+    const Real P_b = C.P[b];
     Real R = Real(0);
     if (feat.extras && tensile.eps > Real(0)) R = tensile.term(A.P, P_b, w);
     const Real mF = mass * F;
@@ -163,11 +183,12 @@ struct FluidRates {
     const Real supp2 = kernel.support() * kernel.support();
     int c[Dim] = {};
     grid.coords(A.r, c);
+    const Cols C = cols();
     PairSums s;
     neighbors::for_each_neighbor_run(grid, cell_start, c, [&](Index b0, Index b1) {
       for (Index b = b0; b < b1; ++b) {
         if (b == a || norm2(A.r - fluid.r(b)) >= supp2) continue;
-        s += pair(A, b, feat);
+        s += pair(A, C, static_cast<int>(b), feat);
       }
     });
     finish(A, c, s);
@@ -208,9 +229,14 @@ struct FluidRates {
     Real cont = 0, diff = 0, xs_S = 0, divr = 0;
     Real a0 = 0, a1 = 0, a2 = 0, x0 = 0, x1 = 0, x2 = 0, D0 = 0, D1 = 0, D2 = 0;
     Real g0 = 0, g1 = 0, g2 = 0, c0 = 0, c1 = 0, c2 = 0;
+    // Local copies: the vector loop keeps its lane sums in memory, and reads through
+    // `this` or `A` could alias them, which stops GCC from vectorizing at all.
+    const FluidRates f = *this;
+    const Self Al = A;
+    const Cols C = f.cols();
 #pragma omp simd reduction(+ : cont, diff, xs_S, divr, a0, a1, a2, x0, x1, x2, D0, D1, D2, g0, g1, g2, c0, c1, c2)
     for (int k = 0; k < nh; ++k) {
-      const PairSums t = pair(A, hit[k], feat);
+      const PairSums t = f.pair(Al, C, static_cast<int>(hit[k]), feat);
       cont += t.cont, diff += t.diff, xs_S += t.xs_S, divr += t.divr;
       a0 += t.acc[0], a1 += t.acc[1], a2 += t.acc[2];
       x0 += t.xs[0], x1 += t.xs[1], x2 += t.xs[2];
