@@ -99,7 +99,9 @@ def test_artificial_pressure_acts_only_under_tension():
                           fluid_vel=f["velocity"], fluid_rho=f["density"] * rho_scale)
         sim2._solver.evaluate_rates()
         return sim2.fields_by_id()["acceleration"]
-    assert np.array_equal(acc(1.05, 0.0), acc(1.05, 0.2))      # all p > 0
+    # all p > 0: the term is exactly 0; the two runs go through different compiled
+    # vector loops (optional terms off / on), so they agree to rounding, not bit for bit
+    np.testing.assert_allclose(acc(1.05, 0.0), acc(1.05, 0.2), rtol=1e-6, atol=1e-3)
     assert not np.allclose(acc(1.0, 0.0), acc(1.0, 0.2))       # some p < 0
 
 

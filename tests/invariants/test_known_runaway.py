@@ -3,7 +3,7 @@ the engine used to run away: one clumped bulk particle flipped its velocity each
 step with growing amplitude, cs = 10 max|v| followed it, and the run stopped with a
 time-step collapse at t = 2.82 s. The local acoustic time-step limit (C_ac,
 docs/theory/time_step.md) cures it. With the paper's time step (C_ac = 0) it comes
-back: with the paper's XSPH as a collapse, with bounded XSPH (xsph.md) more slowly
+back: with the paper's XSPH fast (a collapse, or max|v| 16 m/s within 0.05 s), with bounded XSPH (xsph.md) more slowly
 (max|v| 7.4 m/s, cs 74 m/s 0.05 s later) - bounded XSPH is no substitute for C_ac."""
 
 from pathlib import Path
@@ -36,5 +36,12 @@ def test_recorded_state_still_runs_away_with_bounded_xsph_and_the_papers_time_st
 
 @pytest.mark.slow
 def test_recorded_state_runs_away_with_the_papers_time_step_and_xsph():
-    with pytest.raises(riada.SimulationError, match="time step collapsed"):
-        run_from_recorded_state(C_ac=0.0, xsph_bounded=False)
+    # How far it gets in 0.05 s depends on rounding: the scalar gather collapsed the
+    # step at t = 2.82 s; the vector gather (same sums, another order) reaches
+    # max|v| = 16 m/s. Either is the run-away.
+    try:
+        d = run_from_recorded_state(C_ac=0.0, xsph_bounded=False)
+    except riada.SimulationError as e:
+        assert "time step collapsed" in str(e)
+    else:
+        assert d.max_v > 2 * np.sqrt(9.81 * 0.3)

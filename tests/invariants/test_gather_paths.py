@@ -1,0 +1,72 @@
+"""The CPU gather (hit lists, vector pair loop, one compiled loop per set of optional
+terms; interactions/fluid_rates.hpp, docs/theory/performance.md) gives the same rates
+as the direct pair-by-pair walk (the device-code path), to float rounding, for every
+combination of optional terms, in 2D and 3D, with walls, a free surface and clumps."""
+
+import numpy as np
+import pytest
+
+import riada
+
+CASES = {
+    "basic": {},
+    "alpha_vor": {"viscosity": "alpha_vor"},
+    "alpha_vor+ucorr": {"viscosity": "alpha_vor", "correction": {"kind": "energy", "coef": 0.3}},
+    "delta_sph": {"density_filter": "delta_sph_molteni2009"},
+    "tensile": {"tensile_eps": 0.2},
+    "shifting+alpha_vor": {"shifting_A": 2.0, "viscosity": "alpha_vor"},
+    "damping": {"damping": 2.0},
+}
+
+
+def make(dim, **physics):
+    return riada.setups.lobovsky_dam_break(H=0.3, dp=0.04 if dim == 3 else 0.02, dim=dim, **physics)
+
+
+@pytest.fixture(scope="module")
+def flowing_state():
+    """A dam break a little after release (surface, walls, shear, clumps), per dim."""
+    states = {}
+    for dim in (2, 3):
+        sim = make(dim)
+        sim.advance(0.12)
+        states[dim] = sim.get_state()
+    return states
+
+
+def flowing(states, dim, **physics):
+    sim = make(dim, **physics)
+    state = dict(states[dim])
+    if "vorticity" in state and state["vorticity"] is None:
+        del state["vorticity"]
+    sim.set_state(state)
+    return sim
+
+
+def rates(sim, direct):
+    s = sim._solver
+    s._set_direct_gather(direct)
+    s.evaluate_rates()
+    out = {k: np.array(getattr(s, k)(), dtype=np.float64) for k in ("drdt", "dvdt", "drho")}
+    if s.vorticity() is not None:
+        out["vorticity"] = np.array(s.vorticity(), dtype=np.float64)
+    s._set_direct_gather(False)
+    return out
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_vector_gather_equals_direct_walk(flowing_state, dim, case):
+    sim = flowing(flowing_state, dim, **CASES[case])
+    # alpha_vor: each evaluation takes alpha from the vorticity of the one before, so
+    # one evaluation first makes both walks see the vorticity of this state
+    rates(sim, True)
+    ref, vec = rates(sim, True), rates(sim, False)
+    assert ref.keys() == vec.keys()
+    for k in ref:
+        scale = np.abs(ref[k]).max()
+        assert scale > 0, k
+        err = np.abs(vec[k] - ref[k]).max() / scale
+        assert err < 2e-5, f"{k}: max difference {err:.2e} of its largest value"
+    # and the two are not the same code by accident: the sums come in another order
+    assert any(not np.array_equal(ref[k], vec[k]) for k in ref)
