@@ -27,14 +27,18 @@ void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument(what);
 }
 
-// Reorder Dim blocks of n values by perm, through one scratch buffer.
+// Reorder the blocks of n values of a field by perm, one block at a time through
+// `tmp` (n entries). The buffers keep their size: no scratch of the largest field is
+// swapped in, which used to leave scalar fields with 3n of capacity.
 template <class T>
-void permute(std::vector<T>& field, const std::vector<Index>& perm, Index n, std::vector<T>& scratch) {
+void permute(std::vector<T>& field, const std::vector<Index>& perm, Index n, T* tmp) {
   if (field.empty()) return;
   const std::size_t blocks = field.size() / n;
-  scratch.resize(field.size());
-  for (std::size_t d = 0; d < blocks; ++d) be::gather(field.data() + d * n, perm.data(), n, scratch.data() + d * n);
-  std::swap(field, scratch);
+  for (std::size_t d = 0; d < blocks; ++d) {
+    T* f = field.data() + d * n;
+    be::gather(f, perm.data(), n, tmp);
+    be::parallel_for(n, [&](std::int64_t i) { f[i] = tmp[i]; });
+  }
 }
 
 // the paper's two models (constructor and set_params)
@@ -110,18 +114,19 @@ Solver<Dim, Kernel>::Solver(const SolverParams& p, std::vector<Real> fluid_pos, 
       throw std::invalid_argument(s.str());
     }
   }
-  if (nb_ > 0) {  // sorted by cell for locality
-    std::vector<Index> wid(nb_), wcell_start(static_cast<std::size_t>(grid_.ncells) + 2);
+  // sorted by cell once: the fluid walks the wall cells around its own (neighbors/wall_walk.hpp)
+  wcell_start_.assign(static_cast<std::size_t>(grid_.ncells) + 2, 0);
+  if (nb_ > 0) {
+    std::vector<Index> wid(nb_);
     for (Index i = 0; i < nb_; ++i) wid[i] = i;
-    be::counting_sort(wkey.data(), nb_, grid_.ncells + 1, wcell_start.data(), wperm.data(), wslot.data(),
+    be::counting_sort(wkey.data(), nb_, grid_.ncells + 1, wcell_start_.data(), wperm.data(), wslot.data(),
                       wid.data());
-    std::vector<Real> s;
-    permute(wall_pos, wperm, nb_, s);
-    permute(wall_normal, wperm, nb_, s);
+    std::vector<Real> tmp(nb_);
+    permute(wall_pos, wperm, nb_, tmp.data());
+    permute(wall_normal, wperm, nb_, tmp.data());
   }
   wpos_ = std::move(wall_pos);
   wnrm_ = std::move(wall_normal);
-  build_wall_lists();
 
   sort_fluid();
   if (n_active_ != n_) {
@@ -155,7 +160,6 @@ void Solver<Dim, Kernel>::set_params(const SolverParams& p) {
   require(p.lj_r0 > 0 && p.lj_r0 <= 2 * p.h, "lj_r0 must lie in (0, 2h]");
   p_ = p;
   ensure_buffers();
-  if (wall_reach() != wall_reach_) build_wall_lists();
   scan_state();
 }
 
@@ -163,13 +167,6 @@ template <int Dim, class Kernel>
 double Solver<Dim, Kernel>::wall_reach() const {
   // Lennard-Jones acts within r0; shifting needs the nearest wall normal within 2h
   return p_.shifting_A > 0 ? std::max(p_.lj_r0, 2.0 * p_.h) : p_.lj_r0;
-}
-
-template <int Dim, class Kernel>
-void Solver<Dim, Kernel>::build_wall_lists() {
-  wall_reach_ = wall_reach();
-  // a little margin: the fluid cell of a particle is found in Real precision
-  wlists_ = neighbors::WallLists::build<Dim>(grid_, wpos_.data(), nb_, wall_reach_ * 1.01 + 1e-6);
 }
 
 template <int Dim, class Kernel>
@@ -193,14 +190,17 @@ void Solver<Dim, Kernel>::sort_fluid() {
   });
   be::counting_sort(key_.data(), n_, grid_.ncells + 1, cell_start_.data(), perm_.data(), slot_.data(),
                     id_.data());
-  permute(pos_, perm_, n_, scratch_);
-  permute(vel_, perm_, n_, scratch_);
-  permute(rho_, perm_, n_, scratch_);
-  permute(pos0_, perm_, n_, scratch_);
-  permute(vel0_, perm_, n_, scratch_);
-  permute(rho0_, perm_, n_, scratch_);
-  permute(id_, perm_, n_, iscratch_);
-  permute(vort_, perm_, n_, scratch_);
+  // scratch: drdt (the rates are dead at a sort: consumed by the stage update, or
+  // recomputed by the next gather) and slot (dead once the sort is done)
+  Real* tmp = drdt_.data();
+  permute(pos_, perm_, n_, tmp);
+  permute(vel_, perm_, n_, tmp);
+  permute(rho_, perm_, n_, tmp);
+  permute(pos0_, perm_, n_, tmp);
+  permute(vel0_, perm_, n_, tmp);
+  permute(rho0_, perm_, n_, tmp);
+  permute(id_, perm_, n_, slot_.data());
+  permute(vort_, perm_, n_, tmp);
   n_active_ = cell_start_[grid_.ncells];
 }
 
@@ -268,8 +268,8 @@ void Solver<Dim, Kernel>::gather_rates(bool wall_check, bool shift, bool vort) {
   f.lj = physics::LennardJones::make(Real(p_.lj_D), Real(p_.lj_r0), p_.lj_p1, p_.lj_p2);
   f.grid = grid_;
   f.cell_start = cell_start_.data();
-  f.wall_start = wlists_.start.data();
-  f.wall_list = wlists_.walls.data();
+  f.wall_cell_start = wcell_start_.data();
+  f.wall_reach2 = Real(wall_reach() * wall_reach());
   f.fluid = particles::FluidView<Dim>{pos_.data(), vel_.data(), rho_.data(), prho2_.data(),
                                     alpha_.empty() ? nullptr : alpha_.data(), n_};
   f.wall = particles::BoundaryView<Dim>{wpos_.data(), wnrm_.data(), nb_};
@@ -595,9 +595,10 @@ std::int64_t Solver<Dim, Kernel>::count_pairs() {
   const Real supp2 = k.support() * k.support();
   const Real r02 = Real(p_.lj_r0 * p_.lj_r0);
   const neighbors::CellGrid<Dim> g = grid_;
-  const Index *cs = cell_start_.data(), *ws = wlists_.start.data(), *wl = wlists_.walls.data();
-  const Real *pos = pos_.data(), *wpos = wpos_.data();
-  const Index n = n_, nb = nb_;
+  const Index *cs = cell_start_.data(), *ws = wcell_start_.data();
+  const Real* pos = pos_.data();
+  const Index n = n_;
+  const particles::BoundaryView<Dim> wall{wpos_.data(), wnrm_.data(), nb_};
   return be::reduce(
       n_active_, std::int64_t(0),
       [&](std::int64_t a) {
@@ -609,9 +610,7 @@ std::int64_t Solver<Dim, Kernel>::count_pairs() {
           for (Index b = b0; b < b1; ++b)
             if (b != a && norm2(ra - particles::load<Dim>(pos, n, b)) < supp2) ++cnt;
         });
-        const Index cell = g.linear(c);
-        for (Index k = ws[cell]; k < ws[cell + 1]; ++k)
-          if (norm2(ra - particles::load<Dim>(wpos, nb, wl[k])) < r02) ++cnt;
+        neighbors::for_each_wall_within(g, ws, wall, ra, c, r02, [&](Index, const Vec<Dim>&, Real) { ++cnt; });
         return cnt;
       },
       [](std::int64_t x, std::int64_t y) { return x + y; });
@@ -629,8 +628,7 @@ template <int Dim, class Kernel>
 std::size_t Solver<Dim, Kernel>::bytes_allocated() const {
   auto b = [](const auto& v) { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
   return b(pos_) + b(vel_) + b(rho_) + b(pos0_) + b(vel0_) + b(rho0_) + b(drdt_) + b(dvdt_) + b(drho_) +
-         b(dudt_) + b(prho2_) + b(omega2_) + b(gradc_) + b(vort_) + b(alpha_) + b(id_) + b(key_) + b(perm_) + b(slot_) + b(cell_start_) + b(scratch_) +
-         b(iscratch_) + b(behind_) + b(crossed_ever_) + b(wpos_) + b(wnrm_) + wlists_.bytes();
+         b(dudt_) + b(prho2_) + b(omega2_) + b(gradc_) + b(vort_) + b(alpha_) + b(id_) + b(key_) + b(perm_) + b(slot_) + b(cell_start_) + b(behind_) + b(crossed_ever_) + b(wpos_) + b(wnrm_) + b(wcell_start_);
 }
 
 template <int Dim, class Kernel>
@@ -690,8 +688,7 @@ void Solver<Dim, Kernel>::refresh_diagnostics() {
   interactions::WallLoads<Dim> wl;
   wl.lj = physics::LennardJones::make(Real(p_.lj_D), Real(p_.lj_r0), p_.lj_p1, p_.lj_p2);
   wl.grid = grid_;
-  wl.wall_start = wlists_.start.data();
-  wl.wall_list = wlists_.walls.data();
+  wl.wall_cell_start = wcell_start_.data();
   wl.fluid = particles::FluidView<Dim>{pos_.data(), vel_.data(), rho_.data(), nullptr, nullptr, n_};
   wl.wall = particles::BoundaryView<Dim>{wpos_.data(), wnrm_.data(), nb_};
   wl.mass = Real(mass_);

@@ -85,7 +85,7 @@ def test_dam_break_h30_3d_one_second_no_crossing_no_escape():
 
 @pytest.mark.parametrize("dim", [2, 3])
 def test_wall_forces_equal_the_brute_force_sum_over_all_wall_particles(dim):
-    """The static per-cell wall lists (neighbors/wall_lists.hpp) miss no wall particle in
+    """The wall walk (neighbors/wall_walk.hpp: wall cells around the fluid cell, vector distance filter) misses no wall particle in
     range. Fluid at rest at rho0 (p = 0, v = 0: no fluid-fluid force) at random places
     within r0 of the walls and corners of a closed tank feels exactly the Lennard-Jones
     sum over every wall particle."""

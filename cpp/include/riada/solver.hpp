@@ -11,7 +11,6 @@
 #include "riada/config.hpp"
 #include "riada/interactions/fluid_rates.hpp"
 #include "riada/neighbors/cell_grid.hpp"
-#include "riada/neighbors/wall_lists.hpp"
 #include "riada/physics/alpha_vor.hpp"
 #include "riada/physics/shifting.hpp"
 #include "riada/physics/thermo_correction.hpp"
@@ -154,7 +153,6 @@ class Solver {
   void ensure_buffers();
   physics::AlphaVorLopez2010 alpha_vor() const;
   double wall_reach() const;
-  void build_wall_lists();
   void apply_shift(double dt);
   physics::ShiftingLind2012 shifting() const;
   void update_stage(int stage, double dt);
@@ -184,14 +182,11 @@ class Solver {
   double probe_interval_ = 0.0, probe_next_ = 0.0, probe_S_min_ = 0.0;
   std::vector<double> probe_samples_;
   std::vector<Index> id_, key_, perm_, slot_, cell_start_;
-  std::vector<Real> scratch_;
-  std::vector<Index> iscratch_;
   std::vector<std::uint8_t> behind_;        // by sorted index, set at stage 0
   std::vector<std::uint8_t> crossed_ever_;  // by particle id
   // walls, sorted by cell once
   std::vector<Real> wpos_, wnrm_;
-  neighbors::WallLists wlists_;  // per fluid cell, the walls within reach (built once)
-  double wall_reach_ = 0.0;
+  std::vector<Index> wcell_start_;  // walls sorted by cell, built once (neighbors/wall_walk.hpp)
 };
 
 }  // namespace riada

@@ -31,6 +31,7 @@
 #include "riada/backend/hit_filter.hpp"
 #include "riada/config.hpp"
 #include "riada/neighbors/cell_grid.hpp"
+#include "riada/neighbors/wall_walk.hpp"
 #include "riada/particles/fields.hpp"
 #include "riada/physics/alpha_vor.hpp"
 #include "riada/physics/density.hpp"
@@ -80,8 +81,8 @@ struct FluidRates {
   physics::LennardJones lj;
   neighbors::CellGrid<Dim> grid;
   const Index* cell_start;   // fluid cells
-  const Index* wall_start;   // per fluid cell: its wall list (neighbors/wall_lists.hpp)
-  const Index* wall_list;
+  const Index* wall_cell_start;  // walls sorted by cell (neighbors/wall_walk.hpp)
+  Real wall_reach2;              // walls within this of a (r0^2, or (2h)^2 for shifting)
   particles::FluidView<Dim> fluid;
   particles::BoundaryView<Dim> wall;
   particles::RatesView<Dim> out;
@@ -265,20 +266,17 @@ struct FluidRates {
     Real best = supp2;
     Index nearest = wall.n;
     Real wall_k = Real(0);
-    {
-      const Index cell = grid.linear(c);
-      for (Index k = wall_start[cell]; k < wall_start[cell + 1]; ++k) {
-        const Index b = wall_list[k];
-        const Vec<Dim> rab = A.r - wall.r(b);
-        const Real r2 = norm2(rab);
-        acc += rab * lj.factor(r2);
-        wall_k += lj.stiffness(r2);
-        if (r2 < best) {
-          best = r2;
-          nearest = b;
-        }
-      }
-    }
+    // the behind-wall check looks for the nearest wall within 2h; forces need only r0
+    const Real reach2 = behind && supp2 > wall_reach2 ? supp2 : wall_reach2;
+    neighbors::for_each_wall_within(grid, wall_cell_start, wall, A.r, c, reach2,
+                                    [&](Index b, const Vec<Dim>& rab, Real r2) {
+                                      acc += rab * lj.factor(r2);
+                                      wall_k += lj.stiffness(r2);
+                                      if (r2 < best) {
+                                        best = r2;
+                                        nearest = b;
+                                      }
+                                    });
     if (behind) behind[a] = (nearest < wall.n && dot(A.r - wall.r(nearest), wall.nrm(nearest)) < Real(0)) ? 1 : 0;
 
     acc += gravity;

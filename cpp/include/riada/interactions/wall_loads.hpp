@@ -9,6 +9,7 @@
 
 #include "riada/config.hpp"
 #include "riada/neighbors/cell_grid.hpp"
+#include "riada/neighbors/wall_walk.hpp"
 #include "riada/particles/fields.hpp"
 #include "riada/physics/walls.hpp"
 
@@ -36,8 +37,7 @@ template <int Dim>
 struct WallLoads {
   physics::LennardJones lj;
   neighbors::CellGrid<Dim> grid;
-  const Index* wall_start;  // per fluid cell: its wall list (neighbors/wall_lists.hpp)
-  const Index* wall_list;
+  const Index* wall_cell_start;  // walls sorted by cell (neighbors/wall_walk.hpp)
   particles::FluidView<Dim> fluid;
   particles::BoundaryView<Dim> wall;
   Real mass;
@@ -47,17 +47,15 @@ struct WallLoads {
     const Vec<Dim> ra = fluid.r(a);
     int c[Dim] = {};
     grid.coords(ra, c);
-    const Index cell = grid.linear(c);
-    for (Index j = wall_start[cell]; j < wall_start[cell + 1]; ++j) {
-      const Index b = wall_list[j];
-      const Vec<Dim> rab = ra - wall.r(b);
-      const Real k = lj.factor(norm2(rab));
-      if (k == Real(0)) continue;
-      const int bin = wall_bin<Dim>(wall.nrm(b));
-      const int d = bin / 2;
-      // force on the wall = -m k r_ab; its component along -e_d (bin 2d) or +e_d (2d+1)
-      s.f[bin] += double(mass * k) * ((bin & 1) ? -double(rab[d]) : double(rab[d]));
-    }
+    neighbors::for_each_wall_within(grid, wall_cell_start, wall, ra, c, lj.r02,
+                                    [&](Index b, const Vec<Dim>& rab, Real r2) {
+                                      const Real k = lj.factor(r2);
+                                      if (k == Real(0)) return;
+                                      const int bin = wall_bin<Dim>(wall.nrm(b));
+                                      const int d = bin / 2;
+                                      // force on the wall = -m k r_ab; its component along -e_d (bin 2d) or +e_d (2d+1)
+                                      s.f[bin] += double(mass * k) * ((bin & 1) ? -double(rab[d]) : double(rab[d]));
+                                    });
     return s;
   }
 };
