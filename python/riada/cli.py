@@ -195,6 +195,36 @@ def calibrate(case: Annotated[Path, typer.Argument(help="case file (TOML); its r
 
 
 @app.command()
+def sweep(sweep_file: Annotated[Path, typer.Argument(help="sweep file (TOML): base case, axes, extracts")],
+          out_dir: Annotated[Optional[Path], typer.Option("--out", help="folder for runs/, results.csv, summary.png")] = None,
+          scheduler: Annotated[Optional[str], typer.Option("--scheduler", help="an existing Dask scheduler, e.g. tcp://HOST:8786 (default: a LocalCluster here)")] = None,
+          workers: Annotated[Optional[int], typer.Option("--workers", help="LocalCluster workers (default: cores / threads per run)")] = None,
+          threads_per_run: Annotated[int, typer.Option("--threads-per-run", help="OpenMP threads of each run")] = 1):
+    """Run every point of a parameter grid as a Dask task (riada/sweep.py): finished runs
+    are reused, a failed run is retried once and recorded, the results gather into one table."""
+    from .sweep import load_sweep, run_sweep
+
+    try:
+        sw = load_sweep(sweep_file)
+    except CaseError as e:
+        _fail(e)
+    out_dir = out_dir or Path(f"{sw.spec.name}_sweep")
+    where = scheduler or f"a LocalCluster of {workers or 'auto'} workers"
+    out.print(f"riada {__version__}: sweep {sw.spec.name}, {len(sw.points)} runs on {where} -> {out_dir}",
+              highlight=False)
+    try:
+        df = run_sweep(sweep_file, out_dir, scheduler=scheduler, workers=workers, threads_per_run=threads_per_run)
+    except CaseError as e:
+        _fail(e)
+    failed = int((df["status"] != "finished").sum())
+    reused = int(df.get("reused", False).fillna(False).astype(bool).sum()) if "reused" in df else 0
+    out.print(f"[bold {'red' if failed else 'green'}]done[/]: {len(df)} runs, {failed} failed, {reused} reused; "
+              f"table: {out_dir / 'results.csv'}, plot: {out_dir / 'summary.png'}", highlight=False)
+    if failed:
+        raise typer.Exit(1)
+
+
+@app.command()
 def report(run_dirs: Annotated[list[Path], typer.Argument(help="run folders")],
            out_dir: Annotated[Path, typer.Option("--out", help="folder for report.md and its figures")] = Path("report")):
     """A Markdown page with figures for one or several runs: the paper's tables

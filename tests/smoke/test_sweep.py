@@ -1,0 +1,147 @@
+"""Parameter sweeps on Dask (riada/sweep.py, issue 6), with a real LocalCluster of 2
+workers on small 2D dam breaks: the grid, results equal to serial runs, a rerun that
+computes nothing, a failing run recorded and the sweep going on, a worker killed
+mid-sweep survived, and the CLI."""
+
+import os
+import threading
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from riada.case import CaseError
+from riada.sweep import load_sweep, run_point, run_sweep
+
+CASE = Path(__file__).parents[2] / "cases" / "dam_break_2d.toml"
+
+
+def write_sweep(tmp_path, axes, t_end=0.2, extra=""):
+    text = f'''name = "tiny"
+base = "{CASE.as_posix()}"
+[set]
+"run.t_end" = {t_end}
+"physics.dp" = 0.04
+"output.interval" = 0.05
+{extra}
+[axes]
+{axes}
+[[extract]]
+name = "E_end"
+column = "e_total"
+[[extract]]
+name = "vmax"
+column = "max_v"
+stat = "max"
+[[extract]]
+name = "E_int"
+column = "e_kin"
+stat = "integral"
+'''
+    p = tmp_path / "sweep.toml"
+    p.write_text(text)
+    return p
+
+
+GRID = '"physics.alpha" = [0.01, 0.02]\n"physics.xsph_eps" = {from = 0.3, to = 0.5, n = 2}'
+
+
+def test_grid_points_and_keys(tmp_path):
+    sw = load_sweep(write_sweep(tmp_path, GRID))
+    assert len(sw.points) == 4
+    assert [p.values for p in sw.points] == [{"physics.alpha": a, "physics.xsph_eps": e}
+                                            for a in (0.01, 0.02) for e in (0.3, 0.5)]
+    assert len({p.key for p in sw.points}) == 4
+    # the key is the resolved case, not the sweep: the same point spelled twice is one run
+    sw2 = load_sweep(write_sweep(tmp_path, '"physics.alpha" = [0.01, 0.010]'))
+    assert sw2.points[0].key == sw2.points[1].key
+    log = load_sweep(write_sweep(tmp_path, '"physics.alpha" = {from = 0.01, to = 0.04, n = 3, log = true}'))
+    assert [p.values["physics.alpha"] for p in log.points] == pytest.approx([0.01, 0.02, 0.04])
+
+
+def test_bad_sweep_files_name_what_is_wrong(tmp_path):
+    with pytest.raises(CaseError, match="point 1 .*physics.alpha.*-1"):
+        load_sweep(write_sweep(tmp_path, '"physics.alpha" = [0.01, -1.0]'))
+    with pytest.raises(CaseError, match="axes.physics.alpha"):
+        load_sweep(write_sweep(tmp_path, '"physics.alpha" = {from = 0.01, to = 0.04}'))
+    with pytest.raises(CaseError, match="no_such_key|physics"):
+        load_sweep(write_sweep(tmp_path, '"physics.no_such_key" = [1.0]'))
+
+
+@pytest.mark.slow
+def test_sweep_on_two_workers_equals_serial_runs_and_a_rerun_computes_nothing(tmp_path):
+    path = write_sweep(tmp_path, GRID)
+    df = run_sweep(path, tmp_path / "out", workers=2, progress=False)
+    assert list(df["status"]) == ["finished"] * 4 and not df["reused"].any()
+    assert (tmp_path / "out" / "results.csv").exists() and (tmp_path / "out" / "summary.png").exists()
+    sw = load_sweep(path)
+    extracts = [e.model_dump() for e in sw.spec.extract]
+    for p, (_, row) in zip(sw.points, df.iterrows()):
+        serial = run_point(p.case_path, p.overrides, str(tmp_path / "serial" / p.key), extracts, threads=1)
+        for name in ("E_end", "vmax", "E_int"):
+            assert row[name] == serial[name], (p.values, name)  # bit for bit: the engine is deterministic
+    stamps = {p.key: (tmp_path / "out" / "runs" / p.key / "run.json").stat().st_mtime_ns for p in sw.points}
+    again = run_sweep(path, tmp_path / "out", workers=2, progress=False)
+    assert again["reused"].all()
+    assert {p.key: (tmp_path / "out" / "runs" / p.key / "run.json").stat().st_mtime_ns for p in sw.points} == stamps
+    pd.testing.assert_frame_equal(again[["E_end", "vmax", "E_int"]], df[["E_end", "vmax", "E_int"]])
+
+
+@pytest.mark.slow
+def test_a_failing_run_is_recorded_and_the_sweep_goes_on(tmp_path):
+    # gravity along +x of 1e4 m/s^2 throws the water out of the box within a few steps
+    path = write_sweep(tmp_path, '"physics.gravity" = [[0.0, -9.81], [10000.0, 0.0]]')
+    df = run_sweep(path, tmp_path / "out", workers=2, progress=False)
+    assert list(df["status"]) == ["finished", "failed"]
+    assert "escaped" in df["error"].iloc[1]
+    assert df["E_end"].iloc[0] > 0
+
+
+@pytest.mark.slow
+def test_a_worker_killed_mid_sweep_is_survived(tmp_path):
+    from distributed import Client, LocalCluster
+
+    path = write_sweep(tmp_path, '"physics.alpha" = [0.01, 0.012, 0.014, 0.016]', t_end=1.5)
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        with Client(cluster) as client:
+            pids = list(client.run(os.getpid).values())
+
+            def kill_one():
+                time.sleep(1.0)  # runs are under way (each takes a few seconds)
+                os.kill(pids[0], 9)
+
+            killer = threading.Thread(target=kill_one)
+            killer.start()
+            t0 = time.monotonic()
+            df = run_sweep(path, tmp_path / "out", scheduler=cluster.scheduler_address, progress=False)
+            wall = time.monotonic() - t0
+            killer.join()
+            assert pids[0] not in client.run(os.getpid).values()  # that worker did die (and was replaced)
+    assert wall > 1.5  # the kill came while runs were still going
+    assert list(df["status"]) == ["finished"] * 4, df.get("error")
+    assert (df["E_end"] > 0).all()
+
+
+@pytest.mark.slow
+def test_cli_sweep(tmp_path):
+    from typer.testing import CliRunner
+
+    from riada.cli import app
+
+    path = write_sweep(tmp_path, '"physics.alpha" = [0.01, 0.02]')
+    r = CliRunner().invoke(app, ["sweep", str(path), "--out", str(tmp_path / "o"), "--workers", "2"])
+    assert r.exit_code == 0, r.output
+    assert "2 runs, 0 failed" in r.output
+    assert len(pd.read_csv(tmp_path / "o" / "results.csv")) == 2
+    bad = tmp_path / "bad.toml"
+    bad.write_text('base = "nowhere.toml"\n')
+    r = CliRunner().invoke(app, ["sweep", str(bad)])
+    assert r.exit_code == 2 and "nowhere.toml" in r.output
+
+
+@pytest.mark.parametrize("path", sorted((Path(__file__).parents[2] / "cases" / "sweeps").glob("*.toml")),
+                         ids=lambda p: p.stem)
+def test_example_sweeps_load(path):
+    sw = load_sweep(path)
+    assert sw.points and sw.spec.extract
