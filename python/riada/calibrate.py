@@ -16,8 +16,12 @@ The result is the upper end hi: the smallest tried value that reaches the target
 count; `exact` says whether some tried value gave exactly the target. Every run keeps
 its own run folder under `out`, and results.csv lists them all.
 
-Serial: each trial is a whole run. `evaluate` can be replaced (e.g. by a Dask-backed
-one, issue 6) without changing the search.
+Batches (issue 6): with `batch = k` > 1 each round evaluates k values at once (on a
+Dask cluster: `riada calibrate --workers k` or `--scheduler`): bracketing tries k
+successive powers of `grow` per round (the first round starts with 0), bisection k
+points spaced geometrically inside [lo, hi], after which the bracket shrinks to the
+neighbours of the smallest point that reaches the target. batch = 1 is the serial
+search above, trial for trial.
 """
 
 from __future__ import annotations
@@ -89,44 +93,84 @@ def calibrate(case_path: str | Path, target: int, param: str = "physics.correcti
               overrides: list[str] | None = None, start: float = 1.0, grow: float = 4.0, rtol: float = 0.1,
               max_runs: int = 12, threads: int | None = None,
               evaluate: Callable[[float], Trial] | None = None,
-              progress: Callable[[Trial], None] | None = None, run_callback=None) -> Calibration:
+              progress: Callable[[Trial], None] | None = None, run_callback=None, batch: int = 1,
+              evaluate_many: Callable[[list[float]], list[Trial]] | None = None) -> Calibration:
     case_path, out = Path(case_path), Path(out)
     if target < 1:
         raise CaseError(f"--target-impacts must be >= 1, got {target}")
     if not (start > 0 and grow > 1 and 0 < rtol < 1):
         raise CaseError("need start > 0, grow > 1 and 0 < rtol < 1")
+    if batch < 1:
+        raise CaseError(f"batch must be >= 1, got {batch}")
     load_case(case_path, [*(overrides or []), f"{param}={start!r}"])  # fails early on a bad case or param
     out.mkdir(parents=True, exist_ok=True)
     ev = evaluate or (lambda v: run_trial(case_path, overrides or [], param, v, out, threads, callback=run_callback))
+    many = evaluate_many or (lambda vs: [ev(v) for v in vs])
     trials: list[Trial] = []
 
-    def tri(v: float) -> Trial:
-        t = ev(v)
-        trials.append(t)
+    def round_(values: list[float]) -> list[Trial]:
+        values = values[: max(0, max_runs - len(trials))]
+        ts = many(values) if values else []
+        for t in ts:
+            trials.append(t)
+            if progress:
+                progress(t)
         _write_table(out / "results.csv", param, trials)
-        if progress:
-            progress(t)
-        return t
+        return ts
 
-    t0 = tri(0.0)
-    if t0.reaches(target):
-        return Calibration(param, target, 0.0, 0.0, t0.impacts == target, trials)
-    lo, hi, v = 0.0, None, start
-    while hi is None and len(trials) < max_runs:
-        t = tri(v)
-        if t.reaches(target):
-            hi = v
-        else:
-            lo, v = v, v * grow
+    # bracketing: the first round starts with the uncorrected run
+    lo, hi = 0.0, None
+    first = [0.0] + [start * grow**j for j in range(batch - 1)]
+    ts = round_(first)
+    if ts and ts[0].reaches(target):
+        return Calibration(param, target, 0.0, 0.0, ts[0].impacts == target, trials)
+    v = start
+    while True:
+        for t in ts:
+            if t.value == 0.0:
+                continue
+            if t.reaches(target):
+                hi = t.value
+                break
+            lo = t.value
+        if hi is not None or len(trials) >= max_runs:
+            break
+        v = lo * grow if lo > 0 else start
+        ts = round_([v * grow**j for j in range(batch)])
+        if not ts:
+            break
+    # bisection: batch points spaced geometrically inside (lo, hi)
     while hi is not None and hi - lo > rtol * hi and len(trials) < max_runs:
-        mid = math.sqrt(lo * hi) if lo > 0 else hi / grow
-        t = tri(mid)
-        if t.reaches(target):
-            hi = mid
-        else:
-            lo = mid
+        k = batch
+        if lo > 0:
+            mids = [lo * (hi / lo) ** (i / (k + 1)) for i in range(1, k + 1)]
+        else:  # no lower end yet: step down from hi by grow
+            mids = [hi * grow ** (-(k + 1 - i) / k) for i in range(1, k + 1)]
+        ts = round_(mids)
+        if not ts:
+            break
+        reached = [t.value for t in ts if t.reaches(target)]
+        if reached:
+            hi = min(reached)
+        below = [t.value for t in ts if not t.reaches(target) and t.value < hi]
+        if below:
+            lo = max(lo, max(below))
     exact = any(t.impacts == target for t in trials)
     return Calibration(param, target, lo, hi, exact, trials)
+
+
+def dask_evaluator(case_path: str | Path, overrides: list[str], param: str, out: str | Path, threads: int | None,
+                   client) -> Callable[[list[float]], list[Trial]]:
+    """Evaluate a round of trial values as Dask tasks (one whole run each), results in
+    the order of the values. A run whose worker dies is rescheduled by the scheduler."""
+    case_path, out = Path(case_path).resolve(), Path(out).resolve()
+
+    def many(values: list[float]) -> list[Trial]:
+        futs = [client.submit(run_trial, case_path, list(overrides), param, v, out, threads, pure=False)
+                for v in values]
+        return client.gather(futs)
+
+    return many
 
 
 def _write_table(path: Path, param: str, trials: list[Trial]) -> None:

@@ -158,10 +158,14 @@ def calibrate(case: Annotated[Path, typer.Argument(help="case file (TOML); its r
               rtol: Annotated[float, typer.Option(help="stop when the bracket is narrower than rtol * its upper end")] = 0.1,
               max_runs: Annotated[int, typer.Option(help="most whole runs to spend")] = 12,
               threads: Annotated[Optional[int], typer.Option(help="OpenMP threads per run")] = None,
+              workers: Annotated[Optional[int], typer.Option("--workers", help="run rounds of this many trials at once on a Dask LocalCluster")] = None,
+              scheduler: Annotated[Optional[str], typer.Option("--scheduler", help="run the rounds on an existing Dask cluster (tcp://HOST:PORT); one trial per worker")] = None,
               set_: SetOpt = None):
     """Find the smallest value of PARAM at which CASE reaches TARGET end-wall impacts by
-    its t_end (bracketing, then bisection over whole runs; riada/calibrate.py)."""
+    its t_end (bracketing, then bisection over whole runs; riada/calibrate.py). With
+    --workers or --scheduler each round runs several trials in parallel on Dask."""
     from .calibrate import calibrate as run_calibration
+    from .calibrate import dask_evaluator
 
     c = _load(case, set_)
     out_dir = out_dir or Path(f"{c.name}_calibrate")
@@ -180,11 +184,26 @@ def calibrate(case: Annotated[Path, typer.Argument(help="case file (TOML); its r
             out.print(f"    t = {p.t:.2f} / {p.t_end:g} s, E/E0 = {p.diagnostics.e_total / p.e0:.3f}, "
                       f"wall {p.wall_s:.0f} s", highlight=False)
 
+    client = cluster = None
+    batch, many = 1, None
+    if workers or scheduler:
+        from .sweep import _client
+
+        client, cluster = _client(scheduler, workers, threads or 1)
+        batch = workers or max(1, len(client.scheduler_info()["workers"]))
+        many = dask_evaluator(case, set_ or [], param, out_dir, threads, client)
+        out.print(f"  rounds of {batch} trials on {scheduler or 'a LocalCluster'}", highlight=False)
     try:
         res = run_calibration(case, target_impacts, param, out_dir, set_ or [], start=start, grow=grow, rtol=rtol,
-                              max_runs=max_runs, threads=threads, progress=show, run_callback=running)
+                              max_runs=max_runs, threads=threads, progress=show, run_callback=running,
+                              batch=batch, evaluate_many=many)
     except CaseError as e:
         _fail(e)
+    finally:
+        if client is not None:
+            client.close()
+        if cluster is not None:
+            cluster.close()
     if res.hi is None:
         out.print(f"[bold red]not reached[/]: {target_impacts} impacts not reached up to {param} = {res.lo:.6g} "
                   f"within {max_runs} runs; see {out_dir / 'results.csv'}")

@@ -71,3 +71,47 @@ def test_cli_calibrates_a_tiny_2d_case(tmp_path):
     assert r.returncode == 0, r.stdout + r.stderr
     assert "calibrated" in r.stdout and "= 0 " in r.stdout
     assert (tmp_path / "cal" / "results.csv").exists()
+
+
+@pytest.mark.parametrize("batch", [2, 3, 4])
+def test_batched_rounds_find_the_same_step_in_fewer_rounds(tmp_path, batch):
+    thresholds = [0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 2.7, 9.0]
+    ev1, calls1 = fake(thresholds)
+    calibrate(CASE, 7, out=tmp_path / "s", start=1.0, grow=4.0, rtol=0.05, max_runs=40, evaluate=ev1)
+    ev, calls = fake(thresholds)
+    rounds = []
+
+    def many(values):
+        rounds.append(list(values))
+        return [ev(v) for v in values]
+
+    res = calibrate(CASE, 7, out=tmp_path / "b", start=1.0, grow=4.0, rtol=0.05, max_runs=40, batch=batch,
+                    evaluate_many=many)
+    assert rounds[0][:2] == [0.0, 1.0] and len(rounds[0]) == batch  # the uncorrected run comes first
+    assert all(len(r) == batch for r in rounds)
+    assert res.lo < 2.7 <= res.hi and res.hi - res.lo <= 0.05 * res.hi and res.exact
+    assert len(rounds) < len(calls1)  # serial: one trial a round
+    assert (tmp_path / "b" / "results.csv").read_text().count("\n") == len(calls) + 1
+
+
+def test_batch_1_is_the_serial_search(tmp_path):
+    thresholds = [0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 2.7, 9.0]
+    ev1, calls1 = fake(thresholds)
+    calibrate(CASE, 7, out=tmp_path / "s", start=1.0, grow=4.0, rtol=0.05, max_runs=40, evaluate=ev1)
+    ev2, calls2 = fake(thresholds)
+    calibrate(CASE, 7, out=tmp_path / "b", start=1.0, grow=4.0, rtol=0.05, max_runs=40, batch=1,
+              evaluate_many=lambda vs: [ev2(v) for v in vs])
+    assert calls1 == calls2
+
+
+@pytest.mark.slow
+def test_cli_calibrates_in_rounds_on_a_local_dask_cluster(tmp_path):
+    # as above, with rounds of 2 trials on 2 Dask workers: the first round is (0, start)
+    r = subprocess.run([sys.executable, "-m", "riada.cli", "calibrate", str(CASE), "--target-impacts", "1",
+                        "--out", str(tmp_path / "cal"), "--threads", "1", "--workers", "2", "--set", "physics.dp=0.04",
+                        "--set", "run.t_end=1.0", "--set", "physics.correction.kind=energy"],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "rounds of 2 trials" in r.stdout and "calibrated" in r.stdout and "= 0 " in r.stdout
+    rows = (tmp_path / "cal" / "results.csv").read_text().splitlines()
+    assert len(rows) == 3 and rows[1].startswith("0.0,1,finished")
