@@ -145,3 +145,32 @@ def test_cli_sweep(tmp_path):
 def test_example_sweeps_load(path):
     sw = load_sweep(path)
     assert sw.points and sw.spec.extract
+
+
+@pytest.mark.slow
+def test_impact_and_probe_extracts(tmp_path):
+    """kind = impacts and kind = probe_peak read what riada.post and probes.csv give."""
+    from riada import read_run
+    from riada.post import run_impacts
+
+    case = tmp_path / "case.toml"
+    case.write_text(CASE.read_text().replace("[output]", '[output]\nprobes = [{name = "S1", at = [1.59, 0.02]}]'))
+    sweep = tmp_path / "sweep.toml"
+    sweep.write_text(f'''base = "{case.as_posix()}"
+[set]
+"run.t_end" = 1.0
+"physics.dp" = 0.04
+[axes]
+"physics.alpha" = [0.02]
+[[extract]]
+name = "impacts"
+kind = "impacts"
+[[extract]]
+name = "S1_peak"
+kind = "probe_peak"
+probe = "S1"
+''')
+    df = run_sweep(sweep, tmp_path / "out", workers=1, progress=False)
+    r = read_run(tmp_path / "out" / df["run_dir"].iloc[0])
+    assert df["impacts"].iloc[0] == run_impacts(r).count >= 1
+    assert df["S1_peak"].iloc[0] == pytest.approx(r.probes["p_S1"].max()) and df["S1_peak"].iloc[0] > 0
