@@ -187,9 +187,9 @@ def calibrate(case: Annotated[Path, typer.Argument(help="case file (TOML); its r
     client = cluster = None
     batch, many = 1, None
     if workers or scheduler:
-        from .sweep import _client
+        from .sweep import dask_client
 
-        client, cluster = _client(scheduler, workers, threads or 1)
+        client, cluster = dask_client(scheduler, workers, threads or 1)
         batch = workers or max(1, len(client.scheduler_info()["workers"]))
         many = dask_evaluator(case, set_ or [], param, out_dir, threads, client)
         out.print(f"  rounds of {batch} trials on {scheduler or 'a LocalCluster'}", highlight=False)

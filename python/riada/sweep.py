@@ -235,7 +235,10 @@ def run_point(case_path: str, overrides: list[str], run_dir: str, extracts: list
 
 # ---- the whole sweep ----
 
-def _client(scheduler: str | None, workers: int | None, threads_per_run: int):
+def dask_client(scheduler: str | None, workers: int | None, threads_per_run: int):
+    """(client, cluster): a client of the scheduler at `scheduler`, or of a new
+    LocalCluster (cluster is then returned too, for closing) with `workers` one-thread
+    workers (default: cores / threads per run)."""
     from distributed import Client, LocalCluster
 
     if scheduler:
@@ -259,7 +262,7 @@ def run_sweep(path: str | Path, out: str | Path | None = None, scheduler: str | 
     by_key: dict[str, list[Point]] = {}
     for p in sweep.points:
         by_key.setdefault(p.key, []).append(p)  # two points with the same resolved case: one run
-    client, cluster = _client(scheduler, workers, threads_per_run)
+    client, cluster = dask_client(scheduler, workers, threads_per_run)
     rows: dict[str, dict] = {}
     try:
         futures = {}
