@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import csv
 import math
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
@@ -179,4 +180,15 @@ def _write_table(path: Path, param: str, trials: list[Trial]) -> None:
         w.writerow([param, "impacts", "status", "e_injected_J", "wall_s", "run_dir"])
         for t in sorted(trials, key=lambda t: t.value):
             w.writerow([t.value, "" if t.impacts is None else t.impacts, t.status, round(t.e_injected, 4),
-                        round(t.wall_s, 1), t.run_dir])
+                        round(t.wall_s, 1), _relative(t.run_dir, path.parent)])
+
+
+def _relative(run_dir: str, base: Path) -> str:
+    """A trial's folder relative to the table's folder (the Dask evaluator works with
+    absolute paths; the table must stay valid when the folder is moved or committed)."""
+    if not run_dir:
+        return run_dir
+    try:
+        return Path(os.path.relpath(Path(run_dir).resolve(), base.resolve())).as_posix()
+    except ValueError:  # another drive (Windows)
+        return run_dir

@@ -115,3 +115,14 @@ def test_cli_calibrates_in_rounds_on_a_local_dask_cluster(tmp_path):
     assert "rounds of 2 trials" in r.stdout and "calibrated" in r.stdout and "= 0 " in r.stdout
     rows = (tmp_path / "cal" / "results.csv").read_text().splitlines()
     assert len(rows) == 3 and rows[1].startswith("0.0,1,finished")
+
+
+def test_results_table_names_run_folders_relative_to_itself(tmp_path):
+    # the Dask evaluator hands back absolute run folders; the table must not keep them
+    def ev(v):
+        return Trial(v, 7 if v >= 1.0 else 2, "finished", str((tmp_path / "cal" / f"coef_{v:g}").resolve()))
+    calibrate(CASE, 7, out=tmp_path / "cal", start=1.0, grow=4.0, rtol=0.5, evaluate=ev)
+    rows = (tmp_path / "cal" / "results.csv").read_text().splitlines()[1:]
+    dirs = [r.split(",")[-1] for r in rows]
+    assert len(dirs) >= 3 and dirs[:2] == ["coef_0", "coef_0.25"]
+    assert all(d.startswith("coef_") and "/" not in d for d in dirs), dirs
