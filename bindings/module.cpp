@@ -157,8 +157,7 @@ void bind_solver(nb::module_& m, const char* name) {
                                   nb::find(&s));
       })
       .def("wall_normal", [](S& s) {
-        return Array2<const Real>(s.wall_normal(),
-                                  {static_cast<size_t>(Dim), static_cast<size_t>(s.n_boundary())}, nb::find(&s));
+        return to_numpy(s.wall_normal(), {static_cast<size_t>(Dim), static_cast<size_t>(s.n_boundary())});
       })
       .def("pressure", [](S& s) {
         auto p = s.pressure();

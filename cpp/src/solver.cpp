@@ -126,7 +126,8 @@ Solver<Dim, Kernel>::Solver(const SolverParams& p, std::vector<Real> fluid_pos, 
     permute(wall_normal, wperm, nb_, tmp.data());
   }
   wpos_ = std::move(wall_pos);
-  wnrm_ = std::move(wall_normal);
+  wnrm_.resize(wall_normal.size());
+  for (std::size_t k = 0; k < wall_normal.size(); ++k) wnrm_[k] = particles::quantize_normal(wall_normal[k]);
 
   sort_fluid();
   if (n_active_ != n_) {
@@ -622,6 +623,14 @@ std::vector<Real> Solver<Dim, Kernel>::pressure() const {
   std::vector<Real> p(n_);
   for (Index i = 0; i < n_; ++i) p[i] = eos.pressure(rho_[i]);
   return p;
+}
+
+template <int Dim, class Kernel>
+std::vector<Real> Solver<Dim, Kernel>::wall_normal() const {
+  const particles::BoundaryView<Dim> wall{wpos_.data(), wnrm_.data(), nb_};
+  std::vector<Real> out(wnrm_.size());
+  for (Index i = 0; i < nb_; ++i) particles::store<Dim>(out.data(), nb_, i, wall.nrm(i));
+  return out;
 }
 
 template <int Dim, class Kernel>

@@ -33,6 +33,7 @@ import itertools
 import json
 import math
 import shutil
+import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -272,6 +273,9 @@ def run_sweep(path: str | Path, out: str | Path | None = None, scheduler: str | 
                               threads_per_run, key=f"riada-run-{key}", retries=sweep.spec.retries, pure=False)
             futures[f] = key
         bar = _Progress(len(futures), client) if progress else None
+        # matplotlib's import (0.5 s) would otherwise sit between the last run and the end
+        plot_import = threading.Thread(target=_import_pyplot, daemon=True)
+        plot_import.start()
         for f in as_completed(futures):
             key = futures[f]
             try:
@@ -325,17 +329,22 @@ class _Progress:
         self.p.stop()
 
 
+def _import_pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
 def _summary_plot(df: pd.DataFrame, sweep: Sweep, path: Path) -> None:
     """Each extract against the first numeric axis, one line per value of the others."""
     names = [e.name for e in sweep.spec.extract]
     axes = [a for a in sweep.axis_names if a in df and pd.api.types.is_numeric_dtype(df[a])]
     if not names or not axes or df.empty:
         return
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = _import_pyplot()
     x, others = axes[0], [a for a in sweep.axis_names if a != axes[0] and a in df]
     fig, axs = plt.subplots(1, len(names), figsize=(4.5 * len(names), 3.6), squeeze=False)
     groups = df.groupby(others) if others else [((), df)]

@@ -99,27 +99,43 @@ def test_a_failing_run_is_recorded_and_the_sweep_goes_on(tmp_path):
 
 
 @pytest.mark.slow
+def worker_pids(client) -> dict[str, int]:
+    return client.run(os.getpid, on_error="ignore")  # a dead worker does not answer
+
+
 def test_a_worker_killed_mid_sweep_is_survived(tmp_path):
     from distributed import Client, LocalCluster
 
-    path = write_sweep(tmp_path, '"physics.alpha" = [0.01, 0.012, 0.014, 0.016]', t_end=1.5)
+    path = write_sweep(tmp_path, '"physics.alpha" = [0.01, 0.012, 0.014, 0.016]', t_end=3.0)
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
         with Client(cluster) as client:
-            pids = list(client.run(os.getpid).values())
+            pids = worker_pids(client)
+            killed = {}
 
             def kill_one():
-                time.sleep(1.0)  # runs are under way (each takes a few seconds)
-                os.kill(pids[0], 9)
+                # kill a worker 0.3 s into its first run: the run is then mid-way, whatever the machine's speed
+                deadline = time.monotonic() + 60
+                while time.monotonic() < deadline:
+                    busy = [w for w, tasks in client.processing().items() if tasks and w in pids]
+                    if busy:
+                        time.sleep(0.3)
+                        killed["pid"] = pids[busy[0]]
+                        killed["running"] = bool(client.processing().get(busy[0]))
+                        os.kill(killed["pid"], 9)
+                        return
+                    time.sleep(0.02)
 
             killer = threading.Thread(target=kill_one)
             killer.start()
-            t0 = time.monotonic()
             df = run_sweep(path, tmp_path / "out", scheduler=cluster.scheduler_address, progress=False)
-            wall = time.monotonic() - t0
             killer.join()
-            assert pids[0] not in client.run(os.getpid).values()  # that worker did die (and was replaced)
-    assert wall > 1.5  # the kill came while runs were still going
-    assert list(df["status"]) == ["finished"] * 4, df.get("error")
+            assert killed.get("running"), "the worker was not killed mid-run"
+            # that worker did die (and was replaced); the scheduler may take a moment to drop it
+            deadline = time.monotonic() + 20
+            while killed["pid"] in worker_pids(client).values() and time.monotonic() < deadline:
+                time.sleep(0.2)
+            assert killed["pid"] not in worker_pids(client).values()
+    assert list(df["status"]) == ["finished"] * 4, list(df.get("error", []))
     assert (df["E_end"] > 0).all()
 
 

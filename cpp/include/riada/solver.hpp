@@ -131,7 +131,7 @@ class Solver {
   std::vector<double> probe_now();            // p at every probe for the current state
   std::vector<double> take_probe_samples();   // rows (t, p_1..p_k) since the last call
   const Real* wall_pos() const { return wpos_.data(); }
-  const Real* wall_normal() const { return wnrm_.data(); }
+  std::vector<Real> wall_normal() const;  // unit normals as the engine uses them (decoded from bytes)
   std::vector<Real> pressure() const;                 // Tait EOS at the current cs
   std::size_t bytes_allocated() const;
   const neighbors::CellGrid<Dim>& grid() const { return grid_; }
@@ -185,7 +185,8 @@ class Solver {
   std::vector<std::uint8_t> behind_;        // by sorted index, set at stage 0
   std::vector<std::uint8_t> crossed_ever_;  // by particle id
   // walls, sorted by cell once
-  std::vector<Real> wpos_, wnrm_;
+  std::vector<Real> wpos_;
+  std::vector<std::int8_t> wnrm_;  // particles::quantize_normal, SoA
   std::vector<Index> wcell_start_;  // walls sorted by cell, built once (neighbors/wall_walk.hpp)
 };
 

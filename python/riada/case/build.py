@@ -14,7 +14,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from ..geometry import Tank, fill_box, hydrostatic_density
 from ..simulation import default_domain
@@ -124,7 +123,11 @@ def _build(case: Case) -> Particles:
     wall_pos = np.concatenate(wall_pos) if wall_pos else np.zeros((0, dim))
     wall_nrm = np.concatenate(wall_nrm) if wall_nrm else np.zeros((0, dim))
     # tanks and boxes are carved analytically; STL walls by distance to their particles
-    near_wall = cKDTree(np.concatenate(stl_pos)) if stl_pos else None
+    near_wall = None
+    if stl_pos:
+        from scipy.spatial import cKDTree  # here, not at import: scipy costs 0.45 s of every start-up
+
+        near_wall = cKDTree(np.concatenate(stl_pos))
 
     # fluid
     fpos, fvel, frho, counts, removed = [], [], [], [], []

@@ -7,7 +7,6 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-import meshio
 import numpy as np
 
 from .atomic import atomic_path, write_text_atomic
@@ -24,6 +23,8 @@ def write_particles(path: str | Path, points: np.ndarray, point_data: dict[str, 
     """One .vtu of `points` (n, 2 or 3) with per-point arrays (vectors padded to 3D)."""
     pts = _pad3(points)
     data = {k: (_pad3(v) if np.ndim(v) == 2 else np.asarray(v)) for k, v in point_data.items()}
+    import meshio  # lazily: 0.11 s of start-up, needed only when snapshots are written or read
+
     mesh = meshio.Mesh(pts, [("vertex", np.arange(len(pts), dtype=np.int64)[:, None])], point_data=data)
     with atomic_path(path) as tmp:
         meshio.write(tmp, mesh, file_format="vtu", binary=True, compression="zlib")
@@ -31,6 +32,8 @@ def write_particles(path: str | Path, points: np.ndarray, point_data: dict[str, 
 
 def read_particles(path: str | Path) -> dict[str, np.ndarray]:
     """The arrays of one snapshot (`position` plus its point data), via meshio."""
+    import meshio
+
     m = meshio.read(path, file_format="vtu")
     return {"position": m.points, **m.point_data}
 

@@ -34,14 +34,32 @@ struct FluidView {
   RIADA_HD Vec<Dim> v(Index i) const { return load<Dim>(vel, n, i); }
 };
 
+// Wall normals are stored as signed bytes, 127 * n (SoA blocks like the reals): 3 bytes
+// instead of 12 per wall particle, and there are 2-4 wall particles per fluid particle.
+// Axis-aligned normals are exact; others are off by at most about 0.5 degrees, which
+// only the behind-wall side test, the wall-load bins and the shifting's wall direction
+// see (none is sensitive to it).
+inline constexpr Real kNormalScale = Real(127);
+
+RIADA_HD std::int8_t quantize_normal(Real c) {
+  const Real q = c * kNormalScale;
+  return static_cast<std::int8_t>(q >= 0 ? (q > kNormalScale ? kNormalScale : q + Real(0.5))
+                                         : (q < -kNormalScale ? -kNormalScale : q - Real(0.5)));
+}
+
 // Fixed wall particles, sorted by cell once at start-up. normal points into the fluid.
 template <int Dim>
 struct BoundaryView {
   const Real* pos;
-  const Real* normal;
+  const std::int8_t* normal;  // quantize_normal of each component
   Index n;
   RIADA_HD Vec<Dim> r(Index i) const { return load<Dim>(pos, n, i); }
-  RIADA_HD Vec<Dim> nrm(Index i) const { return load<Dim>(normal, n, i); }
+  RIADA_HD Vec<Dim> nrm(Index i) const {
+    Vec<Dim> v;
+    for (int d = 0; d < Dim; ++d) v[d] = Real(normal[static_cast<std::size_t>(d) * n + i]);
+    const Real l2 = norm2(v);
+    return l2 > Real(0) ? v * (Real(1) / std::sqrt(l2)) : v;  // unit again (a quantized one is within 1 %)
+  }
 };
 
 // Time derivatives written by the gather pass, one writer per particle.
