@@ -99,6 +99,7 @@ class Point:
     values: dict[str, Any]   # axis -> value ("case" -> the case file)
     overrides: list[str]
     key: str = ""
+    cost: float = 1.0       # run_cost: relative, for the order runs start in
 
 
 @dataclass
@@ -130,6 +131,25 @@ def run_key(resolved: dict) -> str:
         d.pop(k, None)
     d.get("run", {}).pop("threads", None)
     return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:16]
+
+
+def run_cost(resolved: dict) -> float:
+    """Relative cost of a run, (fluid particles) x (steps): fluid volume / dp^dim x t_end / dp
+    (dt scales with dp). Only its order matters: the sweep starts the dearest runs first, so
+    that a dp = 0.01 point does not start last and run alone while the other workers idle."""
+    dim, dp = int(resolved["dim"]), float(resolved["physics"]["dp"])
+    volume = 0.0
+    for block in resolved.get("fluid", []):
+        if "lo" in block and "hi" in block:
+            volume += math.prod(max(float(h) - float(lo), 0.0) for lo, h in zip(block["lo"], block["hi"]))
+    volume = volume or 1.0  # fluid from a mesh: only dp and t_end count
+    return volume / dp**dim * float(resolved["run"]["t_end"]) / dp
+
+
+def start_order(points: list[Point]) -> dict[str, int]:
+    """Dask priority of each run key: the dearest run gets the highest (starts first)."""
+    by_cost = sorted({p.key: p.cost for p in points}.items(), key=lambda kv: kv[1])
+    return {key: rank for rank, (key, _) in enumerate(by_cost)}
 
 
 def load_sweep(path: str | Path) -> Sweep:
@@ -164,7 +184,8 @@ def load_sweep(path: str | Path) -> Sweep:
             case = load_case(case_path, overrides)
         except CaseError as e:
             raise CaseError(f"{path}: point {i} ({values}): {e}") from None
-        sweep.points.append(Point(i, case_path, values, overrides, run_key(resolved_case(case))))
+        resolved = resolved_case(case)
+        sweep.points.append(Point(i, case_path, values, overrides, run_key(resolved), run_cost(resolved)))
     return sweep
 
 
@@ -247,7 +268,7 @@ def dask_client(scheduler: str | None, workers: int | None, threads_per_run: int
     import os
 
     n = workers or max(1, (os.cpu_count() or 1) // max(1, threads_per_run))
-    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None)
+    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0")  # any free port
     return Client(cluster), cluster
 
 
@@ -267,10 +288,12 @@ def run_sweep(path: str | Path, out: str | Path | None = None, scheduler: str | 
     rows: dict[str, dict] = {}
     try:
         futures = {}
-        for key, pts in by_key.items():
-            p = pts[0]
+        priority = start_order(sweep.points)
+        for key in sorted(by_key, key=priority.get, reverse=True):  # the order they arrive in, too
+            p = by_key[key][0]
             f = client.submit(run_point, p.case_path, p.overrides, str((out / "runs" / key).resolve()), extracts,
-                              threads_per_run, key=f"riada-run-{key}", retries=sweep.spec.retries, pure=False)
+                              threads_per_run, key=f"riada-run-{key}", retries=sweep.spec.retries, pure=False,
+                              priority=priority[key])
             futures[f] = key
         bar = _Progress(len(futures), client) if progress else None
         # matplotlib's import (0.5 s) would otherwise sit between the last run and the end

@@ -12,7 +12,7 @@ import pandas as pd
 import pytest
 
 from riada.case import CaseError
-from riada.sweep import load_sweep, run_point, run_sweep
+from riada.sweep import load_sweep, run_point, run_sweep, start_order
 
 CASE = Path(__file__).parents[2] / "cases" / "dam_break_2d.toml"
 
@@ -58,6 +58,19 @@ def test_grid_points_and_keys(tmp_path):
     assert sw2.points[0].key == sw2.points[1].key
     log = load_sweep(write_sweep(tmp_path, '"physics.alpha" = {from = 0.01, to = 0.04, n = 3, log = true}'))
     assert [p.values["physics.alpha"] for p in log.points] == pytest.approx([0.01, 0.02, 0.04])
+
+
+def test_the_dearest_runs_start_first(tmp_path):
+    # cost ~ fluid volume / dp^dim * t_end / dp: smaller dp, or longer runs, start earlier
+    sw = load_sweep(write_sweep(tmp_path, '"physics.dp" = [0.06, 0.04, 0.05]'))
+    assert [p.cost for p in sw.points] == pytest.approx([0.6 * 0.3 * 0.2 / d**3 for d in (0.06, 0.04, 0.05)])
+    prio = start_order(sw.points)
+    assert sorted(sw.points, key=lambda p: -prio[p.key])[0].values["physics.dp"] == 0.04
+    # and a one-worker cluster runs them in that order (each run folder's case file is its start)
+    df = run_sweep(sw.path, tmp_path / "o", workers=1, progress=False)
+    started = {row["physics.dp"]: (tmp_path / "o" / row["run_dir"] / "case.resolved.toml").stat().st_mtime_ns
+               for _, row in df.iterrows()}
+    assert sorted(started, key=started.get) == [0.04, 0.05, 0.06]
 
 
 def test_bad_sweep_files_name_what_is_wrong(tmp_path):
