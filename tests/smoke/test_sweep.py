@@ -153,6 +153,47 @@ def test_a_worker_killed_mid_sweep_is_survived(tmp_path):
 
 
 @pytest.mark.slow
+def test_the_same_sweep_file_runs_on_a_separately_started_scheduler_and_worker(tmp_path):
+    """`dask scheduler` + `dask worker` as a user starts them; the sweep, unchanged, gives
+    the LocalCluster's values, and a rerun reuses every run."""
+    import shutil
+    import socket
+    import subprocess
+
+    from distributed import Client
+
+    dask_cli = shutil.which("dask") or pytest.skip("no dask command")
+    with socket.socket() as s_:
+        s_.bind(("127.0.0.1", 0))
+        port = s_.getsockname()[1]
+    addr = f"tcp://127.0.0.1:{port}"
+    path = write_sweep(tmp_path, '"physics.alpha" = [0.01, 0.02]')
+    local = run_sweep(path, tmp_path / "local", workers=2, progress=False)
+    log = open(tmp_path / "dask.log", "w")
+    procs = [subprocess.Popen([dask_cli, "scheduler", "--host", "127.0.0.1", "--port", str(port),
+                               "--dashboard-address", ":0"], stdout=log, stderr=log)]
+    try:
+        procs.append(subprocess.Popen([dask_cli, "worker", addr, "--nworkers", "2", "--nthreads", "1",
+                                       "--dashboard-address", ":0"], stdout=log, stderr=log, cwd=tmp_path))
+        with Client(addr, timeout=60) as c:
+            c.wait_for_workers(2, timeout=60)
+        df = run_sweep(path, tmp_path / "remote", scheduler=addr, progress=False)
+        again = run_sweep(path, tmp_path / "remote", scheduler=addr, progress=False)
+    finally:
+        for p in reversed(procs):
+            p.terminate()
+        for p in procs:
+            try:
+                p.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                p.kill()
+        log.close()
+    assert list(df["status"]) == ["finished"] * 2, (tmp_path / "dask.log").read_text()[-3000:]
+    assert list(df["E_end"]) == list(local["E_end"])  # the same numbers, bit for bit
+    assert again["reused"].all()
+
+
+@pytest.mark.slow
 def test_cli_sweep(tmp_path):
     from typer.testing import CliRunner
 
