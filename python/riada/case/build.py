@@ -194,5 +194,9 @@ def _build(case: Case) -> Particles:
         domain = (lo, hi)
     else:
         domain = default_domain(np.concatenate([fluid_pos, wall_pos]), p.h)
-    return Particles(fluid_pos, np.concatenate(fvel), np.concatenate(frho), wall_pos, wall_nrm, domain, counts,
+    fluid_vel = np.concatenate(fvel)
+    if case.run.perturb_velocity > 0:  # an ensemble member: the same case, other round-off
+        rng = np.random.default_rng(case.run.perturb_seed)
+        fluid_vel = fluid_vel + rng.uniform(-case.run.perturb_velocity, case.run.perturb_velocity, fluid_vel.shape)
+    return Particles(fluid_pos, fluid_vel, np.concatenate(frho), wall_pos, wall_nrm, domain, counts,
                      wall_counts, removed)

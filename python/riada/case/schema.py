@@ -134,6 +134,10 @@ class Run(_Strict):
     threads: int | None = Field(None, ge=1, description="OpenMP threads; default all processors")
     max_out_fraction: float = Field(
         0.01, ge=0, le=1, description="stop the run when more than this fraction of the fluid has left the domain")
+    perturb_velocity: float = Field(
+        0.0, ge=0, description="add uniform noise in [-a, a] (m/s) to every initial fluid velocity component: "
+        "reruns with other perturb_seed values measure how much a result depends on round-off")
+    perturb_seed: int = Field(0, ge=0, description="seed of the perturb_velocity noise")
 
 
 class Probe(_Strict):
