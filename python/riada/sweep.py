@@ -329,7 +329,7 @@ class _Progress:
     def __init__(self, total: int, client):
         from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
-        self.client, self.done, self.failed = client, 0, 0
+        self.client, self.done, self.failed, self.total, self.t0 = client, 0, 0, total, time.monotonic()
         self.p = Progress(TextColumn("[bold]sweep"), BarColumn(), TextColumn("{task.completed}/{task.total} done"),
                           TextColumn("{task.fields[state]}"), TimeElapsedColumn(), TextColumn("ETA"),
                           TimeRemainingColumn())
@@ -346,7 +346,14 @@ class _Progress:
     def update(self, row: dict) -> None:
         self.done += 1
         self.failed += row.get("status") != "finished"
-        self.p.update(self.task, completed=self.done, state=self._state())
+        state = self._state()
+        self.p.update(self.task, completed=self.done, state=state)
+        if not self.p.console.is_terminal:  # a log file gets a line per run instead of a live bar
+            el = time.monotonic() - self.t0
+            eta = el / self.done * (self.total - self.done)
+            what = "reused" if row.get("reused") else row.get("status", "?")
+            self.p.console.print(f"sweep: {self.done}/{self.total} done ({what}), {state}, "
+                                 f"elapsed {el:.0f} s, ETA {eta:.0f} s", highlight=False)
 
     def close(self) -> None:
         self.p.stop()

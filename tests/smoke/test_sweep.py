@@ -203,6 +203,7 @@ def test_cli_sweep(tmp_path):
     r = CliRunner().invoke(app, ["sweep", str(path), "--out", str(tmp_path / "o"), "--workers", "2"])
     assert r.exit_code == 0, r.output
     assert "2 runs, 0 failed" in r.output
+    assert "sweep: 2/2 done (finished)" in r.output  # not a terminal: a progress line per run
     assert len(pd.read_csv(tmp_path / "o" / "results.csv")) == 2
     bad = tmp_path / "bad.toml"
     bad.write_text('base = "nowhere.toml"\n')
