@@ -368,26 +368,39 @@ def _import_pyplot():
     return plt
 
 
+ENSEMBLE_AXIS = "run.perturb_seed"  # an axis of ensemble members: plotted as mean and range, not as lines
+
+
 def _summary_plot(df: pd.DataFrame, sweep: Sweep, path: Path) -> None:
-    """Each extract against the first numeric axis, one line per value of the others."""
+    """Each extract against the first numeric axis, one line per value of the others; over
+    a run.perturb_seed axis (an ensemble) the mean with the members' range as error bars."""
     names = [e.name for e in sweep.spec.extract]
-    axes = [a for a in sweep.axis_names if a in df and pd.api.types.is_numeric_dtype(df[a])]
+    members = ENSEMBLE_AXIS in sweep.axis_names and ENSEMBLE_AXIS in df
+    axes = [a for a in sweep.axis_names
+            if a in df and a != ENSEMBLE_AXIS and pd.api.types.is_numeric_dtype(df[a])]
     if not names or not axes or df.empty:
         return
     plt = _import_pyplot()
-    x, others = axes[0], [a for a in sweep.axis_names if a != axes[0] and a in df]
+    x = axes[0]
+    others = [a for a in sweep.axis_names if a not in (x, ENSEMBLE_AXIS) and a in df]
     fig, axs = plt.subplots(1, len(names), figsize=(4.5 * len(names), 3.6), squeeze=False)
     groups = df.groupby(others) if others else [((), df)]
     for ax, name in zip(axs[0], names):
         for g, sub in groups:
-            sub = sub.sort_values(x)
+            if name not in sub:
+                continue
             label = ", ".join(f"{o}={v}" for o, v in zip(others, g if isinstance(g, tuple) else (g,)))
-            if name in sub:
+            if members:
+                st = sub.groupby(x)[name].agg(["mean", "min", "max", "count"]).reset_index()
+                ax.errorbar(st[x], st["mean"], yerr=[st["mean"] - st["min"], st["max"] - st["mean"]], fmt="o-",
+                            capsize=3, label=(label + ", " if label else "") + f"mean, range of {st['count'].max()}")
+            else:
+                sub = sub.sort_values(x)
                 ax.plot(sub[x], sub[name], "o-", label=label or None)
         ax.set_xlabel(x)
         ax.set_ylabel(name)
         ax.grid(alpha=0.3)
-        if others:
+        if others or members:
             ax.legend(fontsize=7)
     fig.suptitle(f"{sweep.spec.name}: {len(df)} runs, {int((df['status'] != 'finished').sum())} failed")
     fig.tight_layout()

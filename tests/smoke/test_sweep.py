@@ -73,6 +73,19 @@ def test_the_dearest_runs_start_first(tmp_path):
     assert sorted(started, key=started.get) == [0.04, 0.05, 0.06]
 
 
+def test_an_ensemble_over_perturb_seed(tmp_path):
+    # members differ only by 1e-6 m/s of initial noise: different runs, slightly different results,
+    # plotted as mean and range
+    path = write_sweep(tmp_path, '"physics.alpha" = [0.01, 0.02]\n"run.perturb_seed" = [1, 2]',
+                       extra='"run.perturb_velocity" = 1e-6')
+    df = run_sweep(path, tmp_path / "o", workers=2, progress=False)
+    assert len(df) == 4 and df["key"].nunique() == 4 and (df["status"] == "finished").all()
+    for _, pair in df.groupby("physics.alpha"):
+        a, b = pair["E_end"]
+        assert a != b and abs(a - b) < 1e-3 * abs(a)
+    assert (tmp_path / "o" / "summary.png").stat().st_size > 10_000
+
+
 def test_bad_sweep_files_name_what_is_wrong(tmp_path):
     with pytest.raises(CaseError, match="point 1 .*physics.alpha.*-1"):
         load_sweep(write_sweep(tmp_path, '"physics.alpha" = [0.01, -1.0]'))
