@@ -297,8 +297,7 @@ def run_sweep(path: str | Path, out: str | Path | None = None, scheduler: str | 
             futures[f] = key
         bar = _Progress(len(futures), client) if progress else None
         # matplotlib's import (0.5 s) would otherwise sit between the last run and the end
-        plot_import = threading.Thread(target=_import_pyplot, daemon=True)
-        plot_import.start()
+        threading.Thread(target=_import_pyplot, daemon=True).start()
         for f in as_completed(futures):
             key = futures[f]
             try:

@@ -136,7 +136,8 @@ class Run(_Strict):
         0.01, ge=0, le=1, description="stop the run when more than this fraction of the fluid has left the domain")
     perturb_velocity: float = Field(
         0.0, ge=0, description="add uniform noise in [-a, a] (m/s) to every initial fluid velocity component: "
-        "reruns with other perturb_seed values measure how much a result depends on round-off")
+        "reruns with other perturb_seed values measure how much a result depends on round-off (with settle > 0 "
+        "the noise perturbs the settling, whose velocities are then zeroed: the released state differs)")
     perturb_seed: int = Field(0, ge=0, description="seed of the perturb_velocity noise")
 
 
