@@ -143,6 +143,20 @@ void bind_solver(nb::module_& m, const char* name) {
           },
           "points"_a, "interval"_a, "S_min"_a, "kinds"_a = std::vector<int>{}, "radius"_a = std::vector<double>{},
           "wall_spacing"_a = std::vector<double>{}, "normals"_a = nb::none())
+      .def(
+          "set_dummy_walls",
+          [](S& s, InReal2 pos, InReal2 nrm) {
+            s.set_dummy_walls(soa(pos, Dim, "dummy wall positions"), soa(nrm, Dim, "dummy wall normals"));
+          },
+          "pos"_a, "normal"_a)
+      .def_prop_ro("n_dummy", &S::n_dummy)
+      .def("dummy_pos", [](S& s) {
+        return Array2<const Real>(s.dummy_pos(), {static_cast<size_t>(Dim), static_cast<size_t>(s.n_dummy())},
+                                  nb::find(&s));
+      })
+      .def("dummy_pressure", [](S& s) {
+        return Array1<const Real>(s.dummy_pressure(), {static_cast<size_t>(s.n_dummy())}, nb::find(&s));
+      })
       .def_prop_ro("n_probes", &S::n_probes)
       .def("probe_now", [](S& s) {
         auto p = s.probe_now();
@@ -307,6 +321,7 @@ NB_MODULE(_core, m) {
       .def_rw("correction", &P::correction)
       .def_rw("correction_coef", &P::correction_coef)
       .def_rw("correction_v_floor", &P::correction_v_floor)
+      .def_rw("dummy_p_min", &P::dummy_p_min)
       .def_prop_rw(
           "gravity", [](P& p) { return std::vector<double>(p.gravity, p.gravity + 3); },
           [](P& p, std::vector<double> v) {

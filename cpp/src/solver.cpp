@@ -11,6 +11,7 @@
 #include "riada/backend/openmp.hpp"
 #include "riada/integrators/time_step.hpp"
 #include "riada/integrators/tvd_rk3_shu_osher1988.hpp"
+#include "riada/interactions/dummy_pressure.hpp"
 #include "riada/interactions/fluid_rates.hpp"
 #include "riada/interactions/probe.hpp"
 #include "riada/interactions/wall_loads.hpp"
@@ -53,6 +54,38 @@ void require_models(const SolverParams& p) {
 struct Sums {
   double a = 0.0, b = 0.0;
 };
+
+// Fixed particles (walls, dummies) sorted by cell once: the fluid walks the cells
+// around its own (neighbors/wall_walk.hpp). pos and normal (Dim blocks of n) are
+// permuted in place; cell_start gets the cell runs and nrm the quantized normals.
+template <int Dim>
+void sort_fixed(const neighbors::CellGrid<Dim>& grid, const char* what, std::vector<Real>& pos,
+                std::vector<Real>& normal, std::vector<Index>& cell_start, std::vector<std::int8_t>& nrm) {
+  const Index n = static_cast<Index>(pos.size() / Dim);
+  std::vector<Index> key(n), perm(n), slot(n);
+  for (Index i = 0; i < n; ++i) {
+    const Vec<Dim> r = particles::load<Dim>(pos.data(), n, i);
+    key[i] = grid.key(r);
+    if (key[i] == grid.ncells) {
+      std::ostringstream s;
+      s << what << " particle " << i << " at (";
+      for (int d = 0; d < Dim; ++d) s << (d ? ", " : "") << r[d];
+      s << ") lies outside the domain box";
+      throw std::invalid_argument(s.str());
+    }
+  }
+  cell_start.assign(static_cast<std::size_t>(grid.ncells) + 2, 0);
+  if (n > 0) {
+    std::vector<Index> id(n);
+    for (Index i = 0; i < n; ++i) id[i] = i;
+    be::counting_sort(key.data(), n, grid.ncells + 1, cell_start.data(), perm.data(), slot.data(), id.data());
+    std::vector<Real> tmp(n);
+    permute(pos, perm, n, tmp.data());
+    permute(normal, perm, n, tmp.data());
+  }
+  nrm.resize(normal.size());
+  for (std::size_t k = 0; k < normal.size(); ++k) nrm[k] = particles::quantize_normal(normal[k]);
+}
 
 }  // namespace
 
@@ -104,32 +137,8 @@ Solver<Dim, Kernel>::Solver(const SolverParams& p, std::vector<Real> fluid_pos, 
   crossed_ever_.assign(n_, 0);
 
   // Walls: sorted by cell once; every one must lie in the box.
-  std::vector<Index> wkey(nb_), wperm(nb_), wslot(nb_);
-  for (Index i = 0; i < nb_; ++i) {
-    const Vec<Dim> r = particles::load<Dim>(wall_pos.data(), nb_, i);
-    wkey[i] = grid_.key(r);
-    if (wkey[i] == grid_.ncells) {
-      std::ostringstream s;
-      s << "wall particle " << i << " at (";
-      for (int d = 0; d < Dim; ++d) s << (d ? ", " : "") << r[d];
-      s << ") lies outside the domain box";
-      throw std::invalid_argument(s.str());
-    }
-  }
-  // sorted by cell once: the fluid walks the wall cells around its own (neighbors/wall_walk.hpp)
-  wcell_start_.assign(static_cast<std::size_t>(grid_.ncells) + 2, 0);
-  if (nb_ > 0) {
-    std::vector<Index> wid(nb_);
-    for (Index i = 0; i < nb_; ++i) wid[i] = i;
-    be::counting_sort(wkey.data(), nb_, grid_.ncells + 1, wcell_start_.data(), wperm.data(), wslot.data(),
-                      wid.data());
-    std::vector<Real> tmp(nb_);
-    permute(wall_pos, wperm, nb_, tmp.data());
-    permute(wall_normal, wperm, nb_, tmp.data());
-  }
+  sort_fixed<Dim>(grid_, "wall", wall_pos, wall_normal, wcell_start_, wnrm_);
   wpos_ = std::move(wall_pos);
-  wnrm_.resize(wall_normal.size());
-  for (std::size_t k = 0; k < wall_normal.size(); ++k) wnrm_[k] = particles::quantize_normal(wall_normal[k]);
 
   sort_fluid();
   if (n_active_ != n_) {
@@ -164,6 +173,19 @@ void Solver<Dim, Kernel>::set_params(const SolverParams& p) {
   p_ = p;
   ensure_buffers();
   scan_state();
+}
+
+template <int Dim, class Kernel>
+void Solver<Dim, Kernel>::set_dummy_walls(std::vector<Real> pos, std::vector<Real> normal) {
+  require(pos.size() % Dim == 0, "dummy wall positions: size is not a multiple of dim");
+  require(normal.size() == pos.size(), "dummy wall normals: one per dummy particle");
+  require(n_probe_ == 0, "set_dummy_walls: call it before set_probes");
+  sort_fixed<Dim>(grid_, "dummy wall", pos, normal, dcell_start_, dnrm_);
+  nd_ = static_cast<Index>(pos.size() / Dim);
+  dpos_ = std::move(pos);
+  dp_w_.assign(nd_, Real(0));
+  drho_w_.assign(nd_, Real(p_.rho0));
+  refresh_diagnostics();
 }
 
 template <int Dim, class Kernel>
@@ -213,6 +235,20 @@ void Solver<Dim, Kernel>::compute_stage_fields() {
   const Real* rho = rho_.data();
   Real* out = prho2_.data();
   be::parallel_for(n_active_, [&](std::int64_t i) { out[i] = eos.pressure(rho[i]) / (rho[i] * rho[i]); });
+  if (nd_ > 0) {  // dummy walls: p_w from the fluid of this stage (the cell lists are fresh)
+    interactions::DummyPressure<Dim, Kernel> dw;
+    dw.kernel = Kernel::make(Real(p_.h));
+    dw.eos = eos;
+    dw.grid = grid_;
+    dw.cell_start = cell_start_.data();
+    dw.fluid = particles::FluidView<Dim>{pos_.data(), vel_.data(), rho_.data(), nullptr, nullptr, n_};
+    dw.dummy = dummy_view();
+    for (int d = 0; d < Dim; ++d) dw.gravity[d] = Real(p_.gravity[d]);
+    dw.p_min = Real(p_.dummy_p_min);
+    dw.p_out = dp_w_.data();
+    dw.rho_out = drho_w_.data();
+    be::parallel_for(nd_, [&](std::int64_t w) { dw(static_cast<Index>(w)); });
+  }
   alpha_max_ = p_.alpha;
   if (p_.viscosity == Viscosity::alpha_vor) {
     // alpha of this stage from the vorticity of the previous gather (one stage behind:
@@ -276,6 +312,10 @@ void Solver<Dim, Kernel>::gather_rates(bool wall_check, bool shift, bool vort) {
   f.fluid = particles::FluidView<Dim>{pos_.data(), vel_.data(), rho_.data(), prho2_.data(),
                                     alpha_.empty() ? nullptr : alpha_.data(), n_};
   f.wall = particles::BoundaryView<Dim>{wpos_.data(), wnrm_.data(), nb_};
+  f.dummy = dummy_view();
+  f.dummy_cell_start = dcell_start_.empty() ? nullptr : dcell_start_.data();
+  f.dummy_p = dp_w_.data();
+  f.dummy_rho = drho_w_.data();
   f.out = particles::RatesView<Dim>{drdt_.data(), dvdt_.data(), drho_.data(),
                                     dudt_.empty() ? nullptr : dudt_.data(),
                                     wall_check && (p_.C_lj > 0 || p_.C_ac > 0) ? omega2_.data() : nullptr,
@@ -383,21 +423,23 @@ void Solver<Dim, Kernel>::set_probes(std::vector<Real> points, double interval, 
   require(std::all_of(kinds.begin(), kinds.end(), [](int x) { return x == 0 || x == 1; }), "probe kind must be 0 or 1");
   require(!any_wall || (radius.size() == k && wall_spacing.size() == k), "wall probes need a radius and a wall spacing each");
   require(normals.empty() || normals.size() == k * Dim, "probe normals: dim components per probe");
-  // wall patches: the face of the nearest wall particle, within radius in that face
+  // wall patches: the face of the nearest wall particle, within radius in that face;
+  // with dummy walls, the dummies of the layer nearest to the point (they read p_w)
   patch_start_.assign(k + 1, 0);
   patch_wall_.clear();
   patch_nrm_.assign(k * Dim, Real(0));
   patch_area_.assign(k, 0.0);
-  const particles::BoundaryView<Dim> wall{wpos_.data(), wnrm_.data(), nb_};
+  const particles::BoundaryView<Dim> wall =
+      nd_ > 0 ? dummy_view() : particles::BoundaryView<Dim>{wpos_.data(), wnrm_.data(), nb_};
   for (std::size_t j = 0; j < k; ++j) {
     patch_start_[j] = static_cast<Index>(patch_wall_.size());
     if (kinds[j] != 1) continue;
     require(radius[j] > 0 && wall_spacing[j] > 0, "wall probe radius and wall spacing must be > 0");
-    require(nb_ > 0, "a wall probe needs wall particles");
+    require(wall.n > 0, "a wall probe needs wall particles");
     const Vec<Dim> x = particles::load<Dim>(points.data(), static_cast<Index>(k), static_cast<Index>(j));
     Index nearest = 0;
     Real best = norm2(x - wall.r(0));
-    for (Index b = 1; b < nb_; ++b) {
+    for (Index b = 1; b < wall.n; ++b) {
       const Real d2 = norm2(x - wall.r(b));
       if (d2 < best) best = d2, nearest = b;
     }
@@ -407,8 +449,8 @@ void Solver<Dim, Kernel>::set_probes(std::vector<Real> points, double interval, 
       if (norm2(given) > Real(0)) n = given * (Real(1) / std::sqrt(norm2(given)));
     }
     const Vec<Dim> x0 = wall.r(nearest);
-    const double R2 = radius[j] * radius[j], tol = 0.25 * wall_spacing[j];
-    for (Index b = 0; b < nb_; ++b) {
+    const double R2 = radius[j] * radius[j], tol = 0.25 * (nd_ > 0 ? p_.dp : wall_spacing[j]);
+    for (Index b = 0; b < wall.n; ++b) {
       const Vec<Dim> d = wall.r(b) - x;
       const double along = double(dot(wall.r(b) - x0, n));  // off the face's plane
       const double dn = double(dot(d, n));
@@ -418,7 +460,7 @@ void Solver<Dim, Kernel>::set_probes(std::vector<Real> points, double interval, 
     const std::size_t np = patch_wall_.size() - static_cast<std::size_t>(patch_start_[j]);
     require(np > 0, "wall probe " + std::to_string(j) + ": no wall particle within its radius on the nearest wall face");
     for (int d = 0; d < Dim; ++d) patch_nrm_[j * Dim + static_cast<std::size_t>(d)] = n[d];
-    patch_area_[j] = double(np) * std::pow(wall_spacing[j], Dim - 1);
+    patch_area_[j] = nd_ > 0 ? double(np) : double(np) * std::pow(wall_spacing[j], Dim - 1);  // dummies: a mean
   }
   patch_start_[k] = static_cast<Index>(patch_wall_.size());
   probe_kind_ = std::move(kinds);
@@ -454,6 +496,15 @@ std::vector<double> Solver<Dim, Kernel>::probe_values() const {
   wp.fluid = pr.fluid;
   wp.wall = particles::BoundaryView<Dim>{wpos_.data(), wnrm_.data(), nb_};
   wp.mass = Real(mass_);
+  interactions::DummyPressure<Dim, Kernel> dw;  // dummy walls: a patch reads its mean p_w
+  dw.kernel = pr.kernel;
+  dw.eos = pr.eos;
+  dw.grid = grid_;
+  dw.cell_start = cell_start_.data();
+  dw.fluid = pr.fluid;
+  dw.dummy = dummy_view();
+  for (int d = 0; d < Dim; ++d) dw.gravity[d] = Real(p_.gravity[d]);
+  dw.p_min = Real(p_.dummy_p_min);
   std::vector<double> out(n_probe_);
   const Index k = static_cast<Index>(n_probe_);
   for (Index j = 0; j < k; ++j) {
@@ -462,7 +513,8 @@ std::vector<double> Solver<Dim, Kernel>::probe_values() const {
       for (int d = 0; d < Dim; ++d) n[d] = patch_nrm_[static_cast<std::size_t>(j) * Dim + static_cast<std::size_t>(d)];
       double F = 0.0;
       for (Index i = patch_start_[static_cast<std::size_t>(j)]; i < patch_start_[static_cast<std::size_t>(j) + 1]; ++i)
-        F += wp(patch_wall_[static_cast<std::size_t>(i)], n);
+        F += nd_ > 0 ? double(dw.pressure(patch_wall_[static_cast<std::size_t>(i)]))
+                     : wp(patch_wall_[static_cast<std::size_t>(i)], n);
       out[static_cast<std::size_t>(j)] = F / patch_area_[static_cast<std::size_t>(j)];
       continue;
     }
@@ -703,7 +755,7 @@ template <int Dim, class Kernel>
 std::size_t Solver<Dim, Kernel>::bytes_allocated() const {
   auto b = [](const auto& v) { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
   return b(pos_) + b(vel_) + b(rho_) + b(pos0_) + b(vel0_) + b(rho0_) + b(drdt_) + b(dvdt_) + b(drho_) +
-         b(dudt_) + b(prho2_) + b(omega2_) + b(gradc_) + b(vort_) + b(alpha_) + b(id_) + b(key_) + b(perm_) + b(slot_) + b(cell_start_) + b(behind_) + b(crossed_ever_) + b(patch_wall_) + b(wpos_) + b(wnrm_) + b(wcell_start_);
+         b(dudt_) + b(prho2_) + b(omega2_) + b(gradc_) + b(vort_) + b(alpha_) + b(id_) + b(key_) + b(perm_) + b(slot_) + b(cell_start_) + b(behind_) + b(crossed_ever_) + b(patch_wall_) + b(wpos_) + b(wnrm_) + b(wcell_start_) + b(dpos_) + b(dp_w_) + b(drho_w_) + b(dnrm_) + b(dcell_start_);
 }
 
 template <int Dim, class Kernel>
@@ -771,6 +823,21 @@ void Solver<Dim, Kernel>::refresh_diagnostics() {
       n_active_, interactions::WallLoadSums<Dim>{}, [&](std::int64_t a) { return wl(static_cast<Index>(a)); },
       [](const interactions::WallLoadSums<Dim>& x, const interactions::WallLoadSums<Dim>& y) { return x + y; });
   for (int k = 0; k < 6; ++k) diag_.wall_load[k] = k < 2 * Dim ? loads.f[k] : 0.0;
+  if (nd_ > 0) {
+    interactions::DummyWallLoads<Dim, Kernel> dl;
+    dl.kernel = Kernel::make(Real(p_.h));
+    dl.grid = grid_;
+    dl.dummy_cell_start = dcell_start_.data();
+    dl.fluid = particles::FluidView<Dim>{pos_.data(), vel_.data(), rho_.data(), prho2_.data(), nullptr, n_};
+    dl.dummy = dummy_view();
+    dl.dummy_p = dp_w_.data();
+    dl.dummy_rho = drho_w_.data();
+    dl.mass = Real(mass_);
+    const interactions::WallLoadSums<Dim> dload = be::reduce(
+        n_active_, interactions::WallLoadSums<Dim>{}, [&](std::int64_t a) { return dl(static_cast<Index>(a)); },
+        [](const interactions::WallLoadSums<Dim>& x, const interactions::WallLoadSums<Dim>& y) { return x + y; });
+    for (int k = 0; k < 2 * Dim; ++k) diag_.wall_load[k] += dload.f[k];
+  }
 }
 
 #define RIADA_INSTANTIATE(DIM, KERNEL, NAME) template class Solver<DIM, KERNEL>;

@@ -91,6 +91,34 @@ class Tank:
         nrm /= np.linalg.norm(nrm, axis=1, keepdims=True)
         return pos, nrm
 
+    def dummy_particles(self, dp: float, layers: int) -> tuple[np.ndarray, np.ndarray]:
+        """Dummy wall particles (Adami et al. 2012): the lattice nodes on the wall faces
+        and up to `layers - 1` planes behind them, with unit normals into the tank (on
+        the face: the face's normal, averaged on edges; behind it: towards the nearest
+        point of the inner box). Use it on a tank snapped to dp."""
+        lo, hi = np.asarray(self.lo, float), np.asarray(self.hi, float)
+        pad = (layers - 1) * dp
+        top = hi + pad + 0.5 * dp
+        if self.open_top:
+            top[-1] = hi[-1] + 0.5 * dp  # the side walls end at the top plane
+        pts = fill_box(lo - pad - 0.5 * dp, top, dp, origin=lo)
+        on_face = np.zeros((len(pts), self.dim))
+        for axis, side in self._faces():
+            plane = (lo if side == 0 else hi)[axis]
+            near = np.abs(pts[:, axis] - plane) <= _TOL * dp
+            on_face[near, axis] += 1.0 if side == 0 else -1.0
+        inside = np.all((pts > lo + _TOL * dp) & (pts < hi - _TOL * dp), axis=1)
+        if self.open_top:  # the open top plane is no face: nodes on it inside the walls are not dummies
+            on_top = np.abs(pts[:, -1] - hi[-1]) <= _TOL * dp
+            inside |= on_top & np.all((pts[:, :-1] > lo[:-1] + _TOL * dp) & (pts[:, :-1] < hi[:-1] - _TOL * dp), axis=1)
+        keep = ~inside
+        pts, on_face = pts[keep], on_face[keep]
+        nrm = np.clip(pts, lo, hi) - pts  # behind a face: towards the box
+        flat = np.linalg.norm(nrm, axis=1) <= _TOL * dp
+        nrm[flat] = on_face[flat]
+        nrm /= np.linalg.norm(nrm, axis=1, keepdims=True)
+        return pts, nrm
+
     def clear_of_walls(self, points: np.ndarray, clearance: float) -> np.ndarray:
         """Mask of the points inside the tank and farther than `clearance` from every wall."""
         points = np.asarray(points, float)

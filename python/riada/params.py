@@ -78,6 +78,18 @@ class PhysicsParams(BaseModel):
         "the wall bursts they set off, False = the paper (docs/theory/xsph.md)")
     gravity: tuple[float, ...] = Field((0.0, 0.0, -9.81), description="gravity vector (m/s^2), 2 or 3 components; in a case file the default follows dim")
     kernel: KernelName = Field("wendland_c2", description="smoothing kernel")
+    boundary: Literal["lennard_jones", "dummy_adami2012"] = Field(
+        "lennard_jones", description="wall model: 'lennard_jones' = the paper's repulsive wall particles (eq. 6), "
+        "which take no part in the density or pressure sums; 'dummy_adami2012' = layers of dummy particles "
+        "behind every tank and box face that enter continuity and momentum with the pressure the fluid "
+        "extrapolates to them (Adami, Hu & Adams 2012), so that the fluid next to a wall keeps its kernel "
+        "support and wall pressures are those of the fluid; the Lennard-Jones force is then off "
+        "(docs/theory/walls.md)")
+    dummy_layers: int | None = Field(
+        None, ge=1, le=8, description="dummy walls: lattice layers behind each face, the face's own plane "
+        "included; default ceil(2h/dp - 1), enough for the first fluid layer (one dp off the face)")
+    dummy_p_min: float = Field(
+        0.0, description="dummy walls: floor of the wall pressure p_w (Pa); 0 = a wall never pulls on the fluid")
     lj_D: float = Field(5.0, ge=0, description="Lennard-Jones wall strength D (m^2/s^2), paper eq. 6")
     lj_p1: int = Field(4, ge=1, description="Lennard-Jones exponent p1")
     lj_p2: int = Field(2, ge=1, description="Lennard-Jones exponent p2")
@@ -142,6 +154,12 @@ class PhysicsParams(BaseModel):
         return self.h_factor * self.dp
 
     @property
+    def resolved_dummy_layers(self) -> int:
+        import math
+
+        return self.dummy_layers if self.dummy_layers is not None else max(1, math.ceil(2 * self.h_factor - 1 - 1e-9))
+
+    @property
     def resolved_lj_r0(self) -> float:
         return self.lj_r0 if self.lj_r0 is not None else self.dp - 1e-4
 
@@ -157,6 +175,9 @@ class PhysicsParams(BaseModel):
         p.alpha, p.beta, p.eta2_factor, p.xsph_eps = self.alpha, self.beta, self.eta2_factor, self.xsph_eps
         p.gravity = list(self.gravity) + [0.0] * (3 - dim)
         p.lj_D, p.lj_r0, p.lj_p1, p.lj_p2 = self.lj_D, self.resolved_lj_r0, self.lj_p1, self.lj_p2
+        if self.boundary == "dummy_adami2012":  # the dummies hold the fluid; the wall particles only watch
+            p.lj_D = 0.0
+        p.dummy_p_min = self.dummy_p_min
         p.density_filter = getattr(_core.DensityFilter, self.density_filter)
         p.sigma_k, p.delta = self.sigma_k, self.delta
         p.C_cv, p.C_f, p.dt_min, p.cell_factor = self.C_cv, self.C_f, self.dt_min, self.cell_factor

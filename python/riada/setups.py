@@ -36,7 +36,11 @@ def tank_with_block(tank_size, block_size, dp: float, dim: int, cs_min: float, w
     # the top layer stands for the cube up to z + dp/2
     surface = fluid[:, -1].max() + 0.5 * dp
     rho = hydrostatic_density(fluid, surface, params.rho0, params.cs_min, g, params.gamma)
-    return Simulation(fluid, wall_pos, wall_nrm, params, fluid_rho=rho, threads=threads)
+    dummy_pos = dummy_nrm = None
+    if params.boundary == "dummy_adami2012":
+        dummy_pos, dummy_nrm = tank.dummy_particles(dp, params.resolved_dummy_layers)
+    return Simulation(fluid, wall_pos, wall_nrm, params, fluid_rho=rho, threads=threads, dummy_pos=dummy_pos,
+                      dummy_normal=dummy_nrm)
 
 
 def lobovsky_dam_break(H: float = 0.3, dp: float = 0.02, dim: int = 3, cs_min: float | None = None,

@@ -92,7 +92,7 @@ class Simulation:
     """
 
     def __init__(self, fluid_pos, wall_pos, wall_normal, params: PhysicsParams, fluid_vel=None, fluid_rho=None,
-                 domain=None, threads: int | None = None):
+                 domain=None, threads: int | None = None, dummy_pos=None, dummy_normal=None):
         fluid_pos = np.asarray(fluid_pos, dtype=float)
         if fluid_pos.ndim != 2 or fluid_pos.shape[1] not in (2, 3):
             raise ValueError(f"fluid_pos: expected shape (n, 2) or (n, 3), got {fluid_pos.shape}")
@@ -108,8 +108,16 @@ class Simulation:
         fluid_rho = np.asarray(fluid_rho, dtype=float)
         if fluid_rho.shape != (n,):
             raise ValueError(f"fluid_rho: expected shape ({n},), got {fluid_rho.shape}")
+        if (dummy_pos is None) != (params.boundary == "lennard_jones"):
+            raise ValueError(f"boundary = {params.boundary!r}: "
+                             + ("dummy_pos and dummy_normal are needed" if dummy_pos is None else
+                                "dummy_pos is given, but the Lennard-Jones walls have no dummies"))
+        if dummy_pos is not None:
+            dummy_pos = np.asarray(dummy_pos, dtype=float).reshape(-1, dim)
+            dummy_normal = np.asarray(dummy_normal, dtype=float).reshape(-1, dim)
         if domain is None:
-            domain = default_domain(np.concatenate([fluid_pos, wall_pos]), params.h)
+            domain = default_domain(np.concatenate([fluid_pos, wall_pos] + ([] if dummy_pos is None else [dummy_pos])),
+                                    params.h)
         lo, hi = (np.asarray(x, dtype=float) for x in domain)
         if lo.shape != (dim,) or hi.shape != (dim,):
             raise ValueError(f"domain: lo and hi need {dim} coordinates each")
@@ -129,6 +137,11 @@ class Simulation:
             _soa(wall_pos, dim, nb, "wall_pos"),
             _soa(np.asarray(wall_normal, dtype=float).reshape(-1, dim), dim, nb, "wall_normal"),
         )
+        if dummy_pos is not None:
+            nd = len(dummy_pos)
+            if dummy_normal.shape != dummy_pos.shape:
+                raise ValueError(f"dummy_normal: expected shape {dummy_pos.shape}, got {dummy_normal.shape}")
+            self._solver.set_dummy_walls(_soa(dummy_pos, dim, nd, "dummy_pos"), _soa(dummy_normal, dim, nd, "dummy_normal"))
         self._diag = self._read_diagnostics()
         self.case = None  # set by from_case
 
@@ -141,7 +154,8 @@ class Simulation:
         p = build_particles(case)
         try:
             sim = cls(p.fluid_pos, p.wall_pos, p.wall_normal, case.physics, fluid_vel=p.fluid_vel,
-                      fluid_rho=p.fluid_rho, domain=p.domain, threads=threads or case.run.threads)
+                      fluid_rho=p.fluid_rho, domain=p.domain, threads=threads or case.run.threads,
+                      dummy_pos=p.dummy_pos, dummy_normal=p.dummy_normal)
         except ValueError as e:
             raise CaseError(f"case {case.name!r}: {e}") from None
         sim.case = case
@@ -334,6 +348,15 @@ class Simulation:
     @property
     def walls(self) -> tuple[np.ndarray, np.ndarray]:
         return self._solver.wall_pos().T, self._solver.wall_normal().T
+
+    @property
+    def dummies(self) -> np.ndarray:
+        """Positions (nd, dim) of the dummy wall particles (boundary = "dummy_adami2012"), sorted by cell."""
+        return self._solver.dummy_pos().T
+
+    def dummy_pressure(self) -> np.ndarray:
+        """p_w (Pa) of every dummy (order of `dummies`) at the last stage evaluated."""
+        return np.array(self._solver.dummy_pressure(), dtype=float)
 
     def count_pairs(self) -> int:
         """Fluid-fluid pairs within 2h plus fluid-wall pairs within r0 (benchmarks)."""

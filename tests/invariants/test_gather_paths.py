@@ -1,7 +1,7 @@
 """The CPU gather (hit lists, vector pair loop, one compiled loop per set of optional
 terms; interactions/fluid_rates.hpp, docs/theory/performance.md) gives the same rates
 as the direct pair-by-pair walk (the device-code path), to float rounding, for every
-combination of optional terms, in 2D and 3D, with walls, a free surface and clumps."""
+combination of optional terms, in 2D and 3D, with walls (Lennard-Jones or dummies), a free surface and clumps."""
 
 import numpy as np
 import pytest
@@ -16,6 +16,9 @@ CASES = {
     "tensile": {"tensile_eps": 0.2},
     "shifting+alpha_vor": {"shifting_A": 2.0, "viscosity": "alpha_vor"},
     "damping": {"damping": 2.0},
+    "dummy_walls": {"boundary": "dummy_adami2012"},
+    "dummy_walls+delta+alpha_vor": {"boundary": "dummy_adami2012", "density_filter": "delta_sph_molteni2009",
+                                    "viscosity": "alpha_vor"},
 }
 
 

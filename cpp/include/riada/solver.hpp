@@ -68,6 +68,8 @@ struct SolverParams {
   CorrectionKind correction = CorrectionKind::none;
   double correction_coef = 0.0;
   double correction_v_floor = 1.0e-6;  // m/s: no direction to add along below this
+  // Dummy walls (Adami et al. 2012; Solver::set_dummy_walls): floor of the wall pressure
+  double dummy_p_min = 0.0;
 };
 
 enum class Status : int { ok = 0, non_finite = 1, dt_collapse = 2 };
@@ -135,6 +137,16 @@ class Solver {
   void set_probes(std::vector<Real> points, double interval, double S_min, std::vector<int> kinds = {},
                   std::vector<double> radius = {}, std::vector<double> wall_spacing = {},
                   std::vector<Real> normals = {});
+  // Dummy wall particles (Adami et al. 2012, interactions/dummy_pressure.hpp): fixed
+  // particles filling the solid behind the walls on the fluid lattice (mass m), which
+  // enter continuity and momentum with the pressure the fluid extrapolates to them.
+  // Dim blocks of positions and of unit normals into the fluid (the wall-load bins).
+  // Call before set_probes: wall probes then read the dummies' p_w. Throws if one lies
+  // outside the domain box.
+  void set_dummy_walls(std::vector<Real> pos, std::vector<Real> normal);
+  Index n_dummy() const { return nd_; }
+  const Real* dummy_pos() const { return dpos_.data(); }
+  const Real* dummy_pressure() const { return dp_w_.data(); }  // p_w of the last stage evaluated
   std::size_t n_probes() const { return n_probe_; }
   std::vector<double> probe_now();            // p at every probe for the current state
   std::vector<double> take_probe_samples();   // rows (t, p_1..p_k) since the last call
@@ -152,7 +164,7 @@ class Solver {
 
  private:
   void sort_fluid();
-  void compute_stage_fields();  // p/rho^2 and, with alpha_vor, alpha from the lagged vorticity
+  void compute_stage_fields();  // p/rho^2, dummy p_w and, with alpha_vor, alpha from the lagged vorticity
   void gather_rates(bool wall_check, bool shift = false, bool vort = false);
   void run_gather(const interactions::FluidRates<Dim, Kernel>& f) const;
   void apply_correction(double dt);
@@ -200,6 +212,12 @@ class Solver {
   std::vector<Real> wpos_;
   std::vector<std::int8_t> wnrm_;  // particles::quantize_normal, SoA
   std::vector<Index> wcell_start_;  // walls sorted by cell, built once (neighbors/wall_walk.hpp)
+  // dummy walls, sorted by cell once; p_w and rho_w per stage
+  Index nd_ = 0;
+  std::vector<Real> dpos_, dp_w_, drho_w_;
+  std::vector<std::int8_t> dnrm_;
+  std::vector<Index> dcell_start_;
+  particles::BoundaryView<Dim> dummy_view() const { return {dpos_.data(), dnrm_.data(), nd_}; }
 };
 
 }  // namespace riada

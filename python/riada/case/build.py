@@ -31,6 +31,8 @@ class Particles:
     wall_pos: np.ndarray
     wall_normal: np.ndarray
     domain: tuple[np.ndarray, np.ndarray]
+    dummy_pos: np.ndarray | None = None     # physics.boundary = "dummy_adami2012": dummy wall particles
+    dummy_normal: np.ndarray | None = None
     fluid_counts: list[int] = field(default_factory=list)   # per [[fluid]] table
     wall_counts: list[int] = field(default_factory=list)    # per [[walls]] table
     removed: list[int] = field(default_factory=list)        # fluid nodes carved out, per [[fluid]]
@@ -120,6 +122,7 @@ def _build(case: Case) -> Particles:
         wall_pos.append(pos)
         wall_nrm.append(nrm)
         wall_counts.append(len(pos))
+    dummy_pos, dummy_nrm = _dummies(case, tanks) if p.boundary == "dummy_adami2012" else (None, None)
     wall_pos = np.concatenate(wall_pos) if wall_pos else np.zeros((0, dim))
     wall_nrm = np.concatenate(wall_nrm) if wall_nrm else np.zeros((0, dim))
     # tanks and boxes are carved analytically; STL walls by distance to their particles
@@ -185,7 +188,9 @@ def _build(case: Case) -> Particles:
     # domain
     if case.domain.lo is not None:
         lo, hi = np.asarray(case.domain.lo, float), np.asarray(case.domain.hi, float)
-        for what, pts in (("fluid", fluid_pos), ("wall", wall_pos)):
+        for what, pts in (("fluid", fluid_pos), ("wall", wall_pos), ("dummy wall", dummy_pos)):
+            if pts is None:
+                continue
             out = ~np.all((pts >= lo) & (pts < hi), axis=1) if len(pts) else np.zeros(0, bool)
             if out.any():
                 k = int(np.argmax(out))
@@ -193,13 +198,59 @@ def _build(case: Case) -> Particles:
                                 f"{lo.tolist()} .. {hi.tolist()}, e.g. at {np.round(pts[k], 6).tolist()}")
         domain = (lo, hi)
     else:
-        domain = default_domain(np.concatenate([fluid_pos, wall_pos]), p.h)
+        domain = default_domain(np.concatenate([fluid_pos, wall_pos] + ([] if dummy_pos is None else [dummy_pos])), p.h)
     fluid_vel = np.concatenate(fvel)
     if case.run.perturb_velocity > 0:  # an ensemble member: the same case, other round-off
         rng = np.random.default_rng(case.run.perturb_seed)
         fluid_vel = fluid_vel + rng.uniform(-case.run.perturb_velocity, case.run.perturb_velocity, fluid_vel.shape)
-    return Particles(fluid_pos, fluid_vel, np.concatenate(frho), wall_pos, wall_nrm, domain, counts,
-                     wall_counts, removed)
+    return Particles(fluid_pos, fluid_vel, np.concatenate(frho), wall_pos, wall_nrm, domain, dummy_pos, dummy_nrm,
+                     counts, wall_counts, removed)
+
+
+def _dummies(case: Case, tanks) -> tuple[np.ndarray, np.ndarray]:
+    """Dummy wall particles of every tank and solid box (physics.boundary =
+    "dummy_adami2012"): the lattice nodes on their faces and behind them. A node two
+    items share (a box standing on a tank's floor) is kept once. STL walls have no
+    lattice to fill behind them."""
+    p = case.physics
+    dp, layers = p.dp, p.resolved_dummy_layers
+    tank_of = dict(tanks)
+    pos, nrm = [], []
+    for i, w in enumerate(case.walls):
+        if isinstance(w, TankWalls):
+            q, n = tank_of[i].dummy_particles(dp, layers)
+        elif isinstance(w, SolidBox):
+            q, n = _solid_box_dummies(w, dp, layers, np.asarray(tanks[0][1].lo if tanks else np.zeros(case.dim)))
+        else:
+            raise CaseError(f"walls[{i}]: physics.boundary = 'dummy_adami2012' supports tanks and solid boxes, "
+                            "not STL walls (use boundary = 'lennard_jones')")
+        pos.append(q)
+        nrm.append(n)
+    if not pos:
+        return np.zeros((0, case.dim)), np.zeros((0, case.dim))
+    pos, nrm = np.concatenate(pos), np.concatenate(nrm)
+    _, first = np.unique(np.round(pos / dp).astype(np.int64), axis=0, return_index=True)
+    first.sort()
+    return pos[first], nrm[first]
+
+
+def _solid_box_dummies(s: SolidBox, dp: float, layers: int, origin) -> tuple[np.ndarray, np.ndarray]:
+    """Lattice nodes inside a solid box within `layers` planes of its faces (the faces
+    included), with unit normals out of the box towards its nearest face(s)."""
+    lo, hi = np.asarray(s.lo, float), np.asarray(s.hi, float)
+    pts = fill_box(lo - 0.5 * dp, hi + 0.5 * dp, dp, origin=origin)
+    pts = pts[np.all((pts >= lo - 1e-6 * dp) & (pts <= hi + 1e-6 * dp), axis=1)]
+    d_lo, d_hi = pts - lo, hi - pts  # depth behind each face
+    depth = np.minimum(d_lo, d_hi).min(axis=1)
+    keep = depth < (layers - 0.5) * dp
+    pts, d_lo, d_hi, depth = pts[keep], d_lo[keep], d_hi[keep], depth[keep]
+    nrm = np.zeros_like(pts)
+    near = 0.5 * dp
+    nrm -= (d_lo <= depth[:, None] + near) * 1.0  # nearest faces: out of the box is -e_d at lo, +e_d at hi
+    nrm += (d_hi <= depth[:, None] + near) * 1.0
+    zero = np.linalg.norm(nrm, axis=1) == 0
+    nrm[zero, -1] = 1.0
+    return pts, nrm / np.linalg.norm(nrm, axis=1, keepdims=True)
 
 
 def wall_spacing_near(case: Case, built: Particles | None, point) -> float:

@@ -2,6 +2,7 @@
 // everything the stage needs (SPEC §1):
 //   drho_a/dt = sum_b m v_ab . grad_a W_ab  [+ delta-SPH diffusion]
 //   dv_a/dt   = - sum_b m (P_a + P_b + Pi_ab) grad_a W_ab + g + sum_walls f_LJ
+//   (with dummy walls, b runs over the dummies within 2h too, in continuity and momentum)
 //               [- damping v_a: dynamic relaxation, used only to settle a fluid at rest]
 //   dr_a/dt   = v_a + eps sum_b (m / rhobar_ab) v_ba W_ab                (XSPH)
 //   du_a/dt   = P_a sum_b m v_ab . grad_a W_ab                           (eq. 17 hook)
@@ -85,6 +86,12 @@ struct FluidRates {
   Real wall_reach2;              // walls within this of a (r0^2, or (2h)^2 for shifting)
   particles::FluidView<Dim> fluid;
   particles::BoundaryView<Dim> wall;
+  // Dummy walls (Adami et al. 2012, interactions/dummy_pressure.hpp): none when dummy.n = 0.
+  // They enter continuity and momentum as fluid particles at rest with p_w, rho_w.
+  particles::BoundaryView<Dim> dummy;
+  const Index* dummy_cell_start;  // dummies sorted by cell
+  const Real* dummy_p;            // p_w of this stage
+  const Real* dummy_rho;          // rho_w of this stage
   particles::RatesView<Dim> out;
   Vec<Dim> gravity;
   Real mass, cs, alpha, damping;
@@ -257,12 +264,27 @@ struct FluidRates {
 #endif
 
   // The walls of a's cell (Lennard-Jones, the spring frequency, the behind-wall
-  // check) and the outputs of particle a.
+  // check; dummy walls) and the outputs of particle a.
   RIADA_HD void finish(const Self& A, const int* c, const PairSums& s) const {
     const Index a = A.a;
     Vec<Dim> acc, xs, D;
     for (int d = 0; d < Dim; ++d) acc[d] = s.acc[d], xs[d] = s.xs[d], D[d] = s.D[d];
     const Real supp2 = kernel.support() * kernel.support();
+    Real cont = s.cont;
+    // Dummy walls: the continuity and momentum pair terms with v_b = 0 (static walls),
+    // p_b = p_w, rho_b = rho_w and m_b = m (dummies sit on the fluid lattice). XSPH,
+    // vorticity and delta-SPH stay fluid-only, as in Adami et al. 2012.
+    if (dummy.n > 0)
+      neighbors::for_each_wall_within(grid, dummy_cell_start, dummy, A.r, c, supp2,
+                                      [&](Index b, const Vec<Dim>& rab, Real r2) {
+                                        const Real mF = mass * kernel.f(sqrt(r2));
+                                        const Real rho_b = dummy_rho[b];
+                                        const Real vr = dot(A.v, rab);
+                                        const Real pi = visc.pi_ab(vr, r2, A.alpha, cs, Real(0.5) * (A.rho + rho_b));
+                                        acc += rab * (-mF * (A.P + dummy_p[b] / (rho_b * rho_b) + pi));
+                                        cont += mF * vr;
+                                        D += rab * mF;
+                                      });
     Real best = supp2;
     Index nearest = wall.n;
     Real wall_k = Real(0);
@@ -283,8 +305,8 @@ struct FluidRates {
     if (damping > Real(0)) acc -= A.v * damping;
     particles::store<Dim>(out.dvdt, out.n, a, acc);
     particles::store<Dim>(out.drdt, out.n, a, A.v + xs * xsph.scale(s.xs_S));
-    out.drho[a] = s.cont + s.diff;
-    if (out.dudt) out.dudt[a] = A.P * s.cont;
+    out.drho[a] = cont + s.diff;
+    if (out.dudt) out.dudt[a] = A.P * cont;
     if (out.vort) out.vort[a] = sqrt(s.curl[0] * s.curl[0] + s.curl[1] * s.curl[1] + s.curl[2] * s.curl[2]);
     if (out.gradc) {
       Vec<Dim> gradc;

@@ -60,4 +60,39 @@ struct WallLoads {
   }
 };
 
+// The same loads from dummy walls (interactions/dummy_pressure.hpp): the pressure part
+// of the pair force the fluid particle a feels from each dummy w within 2h, reversed,
+//   F_w = m^2 (P_a + P_w) F(r_aw) r_aw   (grad_a W_aw = F r_aw, P = p / rho^2),
+// binned by the dummy's normal. At rest the floor's load is again the fluid's weight.
+template <int Dim, class Kernel>
+struct DummyWallLoads {
+  Kernel kernel;
+  neighbors::CellGrid<Dim> grid;
+  const Index* dummy_cell_start;
+  particles::FluidView<Dim> fluid;  // prho2 of this state
+  particles::BoundaryView<Dim> dummy;
+  const Real* dummy_p;
+  const Real* dummy_rho;
+  Real mass;
+
+  RIADA_HD WallLoadSums<Dim> operator()(Index a) const {
+    WallLoadSums<Dim> s;
+    const Vec<Dim> ra = fluid.r(a);
+    int c[Dim] = {};
+    grid.coords(ra, c);
+    const Real supp2 = kernel.support() * kernel.support();
+    const Real P_a = fluid.prho2[a];
+    neighbors::for_each_wall_within(grid, dummy_cell_start, dummy, ra, c, supp2,
+                                    [&](Index w, const Vec<Dim>& rab, Real r2) {
+                                      const Real rho_w = dummy_rho[w];
+                                      const double kf = double(mass) * double(mass * kernel.f(sqrt(r2)) *
+                                                                              (P_a + dummy_p[w] / (rho_w * rho_w)));
+                                      const int bin = wall_bin<Dim>(dummy.nrm(w));
+                                      const int d = bin / 2;
+                                      s.f[bin] += (bin & 1) ? kf * double(rab[d]) : -kf * double(rab[d]);
+                                    });
+    return s;
+  }
+};
+
 }  // namespace riada::interactions
