@@ -101,7 +101,8 @@ def run(case: Annotated[Path, typer.Argument(help="case file (TOML)")],
               "(nothing was written)")
     sim = _build(c, threads)
     d = sim.diagnostics
-    out.print(f"riada {__version__}: {c.name} ({c.dim}D), {sim.n_fluid} fluid + {d.n_boundary} wall particles, "
+    dummies = f" + {sim._solver.n_dummy} dummy" if sim._solver.n_dummy else ""
+    out.print(f"riada {__version__}: {c.name} ({c.dim}D), {sim.n_fluid} fluid + {d.n_boundary} wall{dummies} particles, "
               f"{sim.threads} threads -> {folder}", highlight=False)
     if c.run.settle > 0 and not resume:
         out.print(f"settling for {c.run.settle:g} s (dynamic relaxation) before t = 0 ...", highlight=False)
@@ -142,6 +143,9 @@ def check(case: Annotated[Path, typer.Argument(help="case file (TOML)")], set_: 
         t.add_row(f"walls[{i}] {w.kind}", str(n), "")
     t.add_row("[bold]fluid total", str(len(p.fluid_pos)), "")
     t.add_row("[bold]walls total", str(len(p.wall_pos)), "")
+    if p.dummy_pos is not None:
+        t.add_row("[bold]dummy walls", str(len(p.dummy_pos)),
+                  f"{c.physics.resolved_dummy_layers} layers behind each face (Adami et al. 2012)")
     out.print(t)
     lo, hi = p.domain
     out.print(escape(f"domain {lo.round(4).tolist()} .. {hi.round(4).tolist()}; t_end = {c.run.t_end} s"),
