@@ -18,6 +18,8 @@ import hashlib
 import json
 import math
 import platform
+import signal
+import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -167,6 +169,8 @@ class Runner:
             rd.write_case(self.resolved)
             if out.walls and len(sim.walls[0]):
                 write_particles(rd.walls, sim.walls[0], {"normal": sim.walls[1]})
+            if out.walls and sim._solver.n_dummy:
+                write_particles(rd.dummies, sim.dummies, {})
             self.pvd = PvdSeries(rd.pvd)
             self.frame = 0
             if case.run.settle > 0:
@@ -191,6 +195,10 @@ class Runner:
         self.segment_wall = 0.0
         wall = lambda: wall_before + (time.perf_counter() - start)  # noqa: E731
         status, message = "finished", ""
+        # SIGTERM (a scheduler, `kill`) ends the run as Ctrl-C does: checkpoint, status, exit.
+        # Python runs the handler between engine calls, i.e. at the next output event.
+        on_main = threading.current_thread() is threading.main_thread()
+        old_term = signal.signal(signal.SIGTERM, _raise_terminated) if on_main else None
         try:
             if not resume:
                 self._write_frame()
@@ -231,10 +239,13 @@ class Runner:
             status, message = "failed", str(e)
         except _Escaped as e:
             status, message = "escaped", str(e)
-        except KeyboardInterrupt:
+        except (KeyboardInterrupt, _Terminated) as e:
             self._checkpoint(wall())
-            status, message = "interrupted", f"interrupted at t = {sim.time:.6g} s; checkpoint written"
+            how = "terminated (SIGTERM)" if isinstance(e, _Terminated) else "interrupted"
+            status, message = "interrupted", f"{how} at t = {sim.time:.6g} s; checkpoint written"
         finally:
+            if on_main:
+                signal.signal(signal.SIGTERM, old_term)
             self.series.close()
             if self.probes is not None:
                 self.probes.close()
@@ -269,6 +280,15 @@ class Runner:
         self.pvd.frames = self.pvd.frames[: self.frame]
         self.pvd.write()
         return float(meta.get("wall_s", 0.0))
+
+
+class _Terminated(BaseException):
+    """SIGTERM arrived: stop as Ctrl-C does (a BaseException, like KeyboardInterrupt,
+    so that no `except Exception` on the way swallows it)."""
+
+
+def _raise_terminated(signum, frame):
+    raise _Terminated()
 
 
 class _Escaped(Exception):

@@ -3,6 +3,7 @@ uninterrupted run bit for bit (CPU backend, same thread count), and the time ser
 and snapshot series are those of the uninterrupted run (issue 3). Ctrl-C writes a
 checkpoint and exits cleanly."""
 
+import json
 import signal
 import subprocess
 import sys
@@ -114,3 +115,22 @@ def test_ctrl_c_writes_a_checkpoint_and_exits_cleanly(tmp_path):
     short = [a if a != "20" else str(round(state["t"] + 0.1, 6)) for a in long]
     r = subprocess.run(riada("run", case, "--out", out, *short, "--resume"), capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
+
+
+def test_sigterm_writes_a_checkpoint_and_marks_the_run_interrupted(tmp_path):
+    """A scheduler's kill (SIGTERM) ends the run as Ctrl-C does: checkpoint, run.json says
+    "interrupted" (not "running"), and --resume continues it."""
+    case = CASES / "dam_break_2d.toml"
+    out = tmp_path / "r"
+    long = [a if a != "2.5" else "20" for a in ARGS]
+    p = subprocess.Popen(riada("run", case, "--out", out, *long), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True)
+    wait_for_time(out, 0.22, p)
+    p.terminate()
+    stdout, stderr = p.communicate(timeout=60)
+    assert p.returncode == 130, (stdout, stderr)
+    assert "Traceback" not in stderr and "terminated (SIGTERM)" in stderr
+    info = json.loads((out / "run.json").read_text())
+    assert info["status"] == "interrupted" and "SIGTERM" in info["message"]
+    state, _ = read_checkpoint(out / "checkpoint.h5")
+    assert 0.22 <= state["t"] < 20

@@ -7,6 +7,7 @@
     DIR/particles.pvd        the snapshot series (ParaView: File > Open this file)
     DIR/particles/frame_NNNNNN.vtu
     DIR/walls.vtu            the wall particles, once
+    DIR/dummies.vtu          the dummy wall particles, once (physics.boundary = "dummy_adami2012")
     DIR/checkpoint.h5        the last checkpoint (state + bookkeeping), for --resume
 """
 
@@ -39,6 +40,7 @@ class RunDir:
     pvd = property(lambda self: self.path / "particles.pvd")
     frames = property(lambda self: self.path / "particles")
     walls = property(lambda self: self.path / "walls.vtu")
+    dummies = property(lambda self: self.path / "dummies.vtu")
     checkpoint = property(lambda self: self.path / "checkpoint.h5")
 
     def frame(self, k: int) -> Path:
