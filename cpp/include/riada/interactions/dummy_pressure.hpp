@@ -12,6 +12,7 @@
 
 #include "riada/config.hpp"
 #include "riada/neighbors/cell_grid.hpp"
+#include "riada/neighbors/wall_walk.hpp"
 #include "riada/particles/fields.hpp"
 #include "riada/physics/eos.hpp"
 
@@ -37,16 +38,13 @@ struct DummyPressure {
     Real S = Real(0), num = Real(0);
     int c[Dim] = {};
     if (grid.coords(rw, c)) {
-      neighbors::for_each_neighbor_run(grid, cell_start, c, [&](Index f0, Index f1) {
-        for (Index f = f0; f < f1; ++f) {
-          const Vec<Dim> rwf = rw - fluid.r(f);
-          const Real r2 = norm2(rwf);
-          if (r2 >= supp2) continue;
-          const Real W = kernel.w(sqrt(r2));
-          const Real rho_f = fluid.rho[f];
-          num += (eos.pressure(rho_f) + rho_f * dot(gravity, rwf)) * W;
-          S += W;
-        }
+      // the fluid within 2h, through the distance-filtered walk of neighbors/wall_walk.hpp
+      const particles::BoundaryView<Dim> near{fluid.pos, nullptr, fluid.n};
+      neighbors::for_each_wall_within(grid, cell_start, near, rw, c, supp2, [&](Index f, const Vec<Dim>& rwf, Real r2) {
+        const Real W = kernel.w(sqrt(r2));
+        const Real rho_f = fluid.rho[f];
+        num += (eos.pressure(rho_f) + rho_f * dot(gravity, rwf)) * W;
+        S += W;
       });
     }
     const Real p = S > Real(0) ? num / S : Real(0);
@@ -56,7 +54,7 @@ struct DummyPressure {
   RIADA_HD void operator()(Index w) const {
     const Real p = pressure(w);
     p_out[w] = p;
-    rho_out[w] = eos.density(p);
+    rho_out[w] = p == Real(0) ? eos.rho0 : eos.density(p);  // most dummies are dry: no pow
   }
 };
 
