@@ -72,7 +72,7 @@ def test_wall_pressures_against_table_2(run):
     walls = {name: p_star(p, t, tu, f"p_W{name[1:]}")
              for name in BANDS if f"p_W{name[1:]}" in p}
     if walls:
-        print("wall-load patches (not tested): " + "; ".join(f"W{n[1:]} peak {w.max():.2f}" for n, w in walls.items()))
+        print("wall patches (not tested): " + "; ".join(f"W{n[1:]} peak {w.max():.2f}" for n, w in walls.items()))
     out, fails = [], []
     for name, (lo, hi) in BANDS.items():
         Ps = filtered[name]
@@ -86,8 +86,8 @@ def test_wall_pressures_against_table_2(run):
     fig, axs = pl.subplots(4, 1, figsize=(8, 9), sharex=True)
     for ax, (name, (lo, hi)) in zip(axs, BANDS.items()):
         ax.plot(tu * np.sqrt(G / H), filtered[name], lw=0.8, label=f"riada {name}: SPH interpolation, 1 ms moving average")
-        if name in walls:  # the wall-load patch at the same point, for comparison
-            ax.plot(tu * np.sqrt(G / H), walls[name], lw=0.6, color="0.5", label=f"riada W{name[1:]}: wall load")
+        if name in walls:  # the wall patch at the same point, for comparison
+            ax.plot(tu * np.sqrt(G / H), walls[name], lw=0.6, color="0.5", label=f"riada W{name[1:]}: wall patch")
         ax.axhspan(lo, hi, color="tab:red", alpha=0.15, label="Table 2 peak band (2.5-97.5 %)")
         ax.set(ylabel="P*", xlim=(2, 6))
         ax.legend(fontsize=7, loc="upper right")
@@ -118,8 +118,8 @@ def test_sensor2_plateau(run):
     ax.plot(Ta, P2, lw=0.8, label=f"riada dp = {case.physics.dp}, onset aligned")
     if "p_W2" in p:
         W2 = p_star(p, t, tu, "p_W2")
-        print(f"sensor 2 as a wall-load patch (not tested): plateau {W2[m].mean():.3f}")
-        ax.plot(Ta, W2, lw=0.6, color="0.5", label="riada, wall-load patch W2")
+        print(f"sensor 2 as a wall patch (not tested): plateau {W2[m].mean():.3f}")
+        ax.plot(Ta, W2, lw=0.6, color="0.5", label="riada, wall patch W2")
     ax.axvspan(3.5, 4.5, color="tab:green", alpha=0.1, label="plateau window")
     ax.set(xlabel="T (aligned on the first P* > 0.1)", ylabel="P*", xlim=(2, 6), title="sensor 2 (z = 15 mm)")
     ax.legend(fontsize=7)
