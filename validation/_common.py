@@ -1,6 +1,7 @@
 """Shared helpers of the validation checks (run on demand: pytest -m validation).
 
-Runs are cached under validation/_runs/<name>/ (git-ignored): a check reuses a finished
+Runs are cached under validation/_runs/<name>/ (git-ignored; <name>_set<hash>/ for a run
+under RIADA_VALIDATION_SET physics overrides): a check reuses a finished
 run whose resolved case has the same fingerprint and runs the case otherwise. Extra
 case overrides for every check come from the environment variable
 RIADA_VALIDATION_SET, e.g. RIADA_VALIDATION_SET="physics.dp=0.02 run.threads=2".
@@ -8,6 +9,7 @@ RIADA_VALIDATION_SET, e.g. RIADA_VALIDATION_SET="physics.dp=0.02 run.threads=2".
 
 from __future__ import annotations
 
+import hashlib
 import os
 import shutil
 from pathlib import Path
@@ -41,6 +43,11 @@ def load(case_path: Path, overrides: list[str] | None = None):
 def run_cached(case, name: str, threads: int | None = None) -> riada.io.RunResult:
     """The run of `case` under _runs/<name>/ (run now if absent, different or cut short).
     A run that ended early by itself (failed, escaped) is its result too: it is kept."""
+    # runs under RIADA_VALIDATION_SET overrides get their own folder, so that trying a
+    # variant never deletes the default's cached run (run.threads changes no result)
+    physics_set = sorted(o for o in env_overrides() if not o.startswith("run.threads="))
+    if physics_set:
+        name += "_set" + hashlib.sha1(" ".join(physics_set).encode()).hexdigest()[:8]
     out = RUNS / name
     fp = case_fingerprint(resolved_case(case))
     if (out / "run.json").exists():
