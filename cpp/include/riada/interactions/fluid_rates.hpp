@@ -184,6 +184,23 @@ struct FluidRates {
     return t;
   }
 
+  // One dummy b within 2h (Adami et al. 2012, interactions/dummy_pressure.hpp): the
+  // continuity and momentum pair terms with v_b = 0 (static walls), p_b = p_w,
+  // rho_b = rho_w and m_b = m (dummies sit on the fluid lattice). XSPH, vorticity and
+  // delta-SPH stay fluid-only, as in Adami et al. 2012. Adds to cont, acc and D.
+  RIADA_HD void dummy_pair(const Self& A, Index b, Real& cont, Real* acc, Real* D) const {
+    Vec<Dim> rab;
+    for (int d = 0; d < Dim; ++d) rab[d] = A.r[d] - dummy.pos[static_cast<std::size_t>(d) * dummy.n + b];
+    const Real r2 = norm2(rab);
+    const Real mF = mass * kernel.f(sqrt(r2));
+    const Real rho_b = dummy_rho[b];
+    const Real vr = dot(A.v, rab);
+    const Real pi = visc.pi_ab(vr, r2, A.alpha, cs, Real(0.5) * (A.rho + rho_b));
+    const Real fp = -mF * (A.P + dummy_p[b] / (rho_b * rho_b) + pi);
+    cont += mF * vr;
+    for (int d = 0; d < Dim; ++d) acc[d] += fp * rab[d], D[d] += mF * rab[d];
+  }
+
   // Direct walk (device code; the reference for eval).
   RIADA_HD void operator()(Index a) const {
     const Self A = self(a);
@@ -199,6 +216,13 @@ struct FluidRates {
         s += pair(A, C, static_cast<int>(b), feat);
       }
     });
+    if (dummy.n > 0)
+      neighbors::for_each_neighbor_run(grid, dummy_cell_start, c, [&](Index b0, Index b1) {
+        for (Index b = b0; b < b1; ++b) {
+          Vec<Dim> rab = A.r - dummy.r(b);
+          if (norm2(rab) < supp2) dummy_pair(A, b, s.cont, s.acc, s.D);
+        }
+      });
     finish(A, c, s);
   }
 
@@ -229,7 +253,36 @@ struct FluidRates {
       }
     });
     add_hits(A, hit, nh, feat, s);
+    if (dummy.n > 0) {  // dummy walls: the same filter over their cells, then a vector loop
+      nh = 0;
+      neighbors::for_each_neighbor_run(grid, dummy_cell_start, c, [&](Index b0, Index b1) {
+        for (Index s0 = b0; s0 < b1; s0 += kChunk) {
+          const int len = static_cast<int>(b1 - s0 < Index(kChunk) ? b1 - s0 : Index(kChunk));
+          if (nh + len > kHits) {
+            add_dummy_hits(A, hit, nh, s);
+            nh = 0;
+          }
+          nh = backend::filter_hits<Dim>(dummy.pos, dummy.n, s0, len, A.r.c, supp2, ~Index(0), hit, nh);
+        }
+      });
+      add_dummy_hits(A, hit, nh, s);
+    }
     finish(A, c, s);
+  }
+
+  void add_dummy_hits(const Self& A, const Index* hit, int nh, PairSums& s) const {
+    Real cont = 0, a0 = 0, a1 = 0, a2 = 0, D0 = 0, D1 = 0, D2 = 0;
+    const FluidRates f = *this;  // local copies, as in add_hits
+    const Self Al = A;
+#pragma omp simd reduction(+ : cont, a0, a1, a2, D0, D1, D2)
+    for (int k = 0; k < nh; ++k) {
+      Real c = 0, acc[3] = {}, D[3] = {};
+      f.dummy_pair(Al, hit[k], c, acc, D);
+      cont += c, a0 += acc[0], a1 += acc[1], a2 += acc[2], D0 += D[0], D1 += D[1], D2 += D[2];
+    }
+    s.cont += cont;
+    s.acc[0] += a0, s.acc[1] += a1, s.acc[2] += a2;
+    s.D[0] += D0, s.D[1] += D1, s.D[2] += D2;
   }
 
   template <class Feat>
@@ -264,27 +317,12 @@ struct FluidRates {
 #endif
 
   // The walls of a's cell (Lennard-Jones, the spring frequency, the behind-wall
-  // check; dummy walls) and the outputs of particle a.
+  // check) and the outputs of particle a.
   RIADA_HD void finish(const Self& A, const int* c, const PairSums& s) const {
     const Index a = A.a;
     Vec<Dim> acc, xs, D;
     for (int d = 0; d < Dim; ++d) acc[d] = s.acc[d], xs[d] = s.xs[d], D[d] = s.D[d];
     const Real supp2 = kernel.support() * kernel.support();
-    Real cont = s.cont;
-    // Dummy walls: the continuity and momentum pair terms with v_b = 0 (static walls),
-    // p_b = p_w, rho_b = rho_w and m_b = m (dummies sit on the fluid lattice). XSPH,
-    // vorticity and delta-SPH stay fluid-only, as in Adami et al. 2012.
-    if (dummy.n > 0)
-      neighbors::for_each_wall_within(grid, dummy_cell_start, dummy, A.r, c, supp2,
-                                      [&](Index b, const Vec<Dim>& rab, Real r2) {
-                                        const Real mF = mass * kernel.f(sqrt(r2));
-                                        const Real rho_b = dummy_rho[b];
-                                        const Real vr = dot(A.v, rab);
-                                        const Real pi = visc.pi_ab(vr, r2, A.alpha, cs, Real(0.5) * (A.rho + rho_b));
-                                        acc += rab * (-mF * (A.P + dummy_p[b] / (rho_b * rho_b) + pi));
-                                        cont += mF * vr;
-                                        D += rab * mF;
-                                      });
     Real best = supp2;
     Index nearest = wall.n;
     Real wall_k = Real(0);
@@ -305,8 +343,8 @@ struct FluidRates {
     if (damping > Real(0)) acc -= A.v * damping;
     particles::store<Dim>(out.dvdt, out.n, a, acc);
     particles::store<Dim>(out.drdt, out.n, a, A.v + xs * xsph.scale(s.xs_S));
-    out.drho[a] = cont + s.diff;
-    if (out.dudt) out.dudt[a] = A.P * cont;
+    out.drho[a] = s.cont + s.diff;
+    if (out.dudt) out.dudt[a] = A.P * s.cont;
     if (out.vort) out.vort[a] = sqrt(s.curl[0] * s.curl[0] + s.curl[1] * s.curl[1] + s.curl[2] * s.curl[2]);
     if (out.gradc) {
       Vec<Dim> gradc;
