@@ -144,6 +144,13 @@ class PhysicsParams(BaseModel):
             raise ValueError("gravity must have 2 or 3 components")
         if self.lj_p1 <= self.lj_p2:
             raise ValueError(f"lj_p1 ({self.lj_p1}) must exceed lj_p2 ({self.lj_p2}) for a repulsive wall")
+        if self.boundary == "dummy_adami2012" and self.density_filter == "sigma_clip":
+            raise ValueError(
+                "boundary = 'dummy_adami2012' does not go with density_filter = 'sigma_clip': the clip caps every "
+                "density at mean + sigma_k std, so a wall impact cannot build the pressure that stops the jet, and "
+                "the dummies let it through (H30 dam break, dp = 0.02 m: 33 particles through the far wall by "
+                "t = 1.1 s). Use density_filter = 'delta_sph_molteni2009' (or 'none') with dummy walls "
+                "(docs/theory/walls.md)")
         r0 = self.resolved_lj_r0
         if r0 <= 0 or r0 > 2 * self.h:
             raise ValueError(f"lj_r0 = {r0} m must lie in (0, 2h = {2 * self.h} m]")

@@ -14,6 +14,7 @@ dim = 3
 dp = 0.05
 cs_min = 7.0
 boundary = "dummy_adami2012"
+density_filter = "delta_sph_molteni2009"
 [run]
 t_end = 0.01
 """
@@ -76,6 +77,7 @@ def test_stl_walls_with_dummies_are_refused(tmp_path):
 
 def test_lobovsky_case_runs_with_dummy_walls():
     case = load_case("cases/lobovsky_h30_dp0.02.toml", ["physics.boundary=dummy_adami2012", "physics.dp=0.04",
+                                                        "physics.density_filter=delta_sph_molteni2009",
                                                         "run.threads=1"])
     sim = Simulation.from_case(case)
     assert sim._solver.n_dummy == len(sim.built.dummy_pos) > 0

@@ -2,11 +2,11 @@
 docs/theory/walls.md "Dummy walls"): layers of fixed particles behind every face that
 enter continuity and momentum with the pressure the fluid extrapolates to them.
 
-Measured on the 2D tank below (0.4 m, 0.2 m of water, dp = 0.01 m, alpha = 0.02),
-between t = 1.1 and 2 s, no settling: floor load 0.965-1.004 of the weight, side-wall
-loads +3 % of the hydrostatic thrust, wall probes +3.4 % (floor), +0.7 % and -2.7 %
-(side wall at 5 and 10 cm), interpolated probes +3.6 % and +1.7 %, 99th percentile
-|v| 2.0 % of sqrt(g H). The Lennard-Jones walls need a 3 s settling before they hold
+Measured on the 2D tank below (0.4 m, 0.2 m of water, dp = 0.01 m, alpha = 0.02,
+delta-SPH), between t = 1.1 and 2 s, no settling: floor load 0.977-0.998 of the weight,
+side-wall loads +1.5 % of the hydrostatic thrust, wall probes +1.7 % (floor), -1.9 % and
+-4.5 % (side wall at 5 and 10 cm), interpolated probes +1.0 % and -0.3 %, 99th percentile
+|v| 2.1 % of sqrt(g H). The Lennard-Jones walls need a 3 s settling before they hold
 these tolerances, and their wall probes read -5 % (test_paper_models_engine.py)."""
 
 import numpy as np
@@ -20,7 +20,7 @@ G = 9.81
 @pytest.fixture(scope="module")
 def still_2d():
     sim = riada.setups.still_water(length=0.4, depth=0.2, dp=0.01, dim=2, threads=1, alpha=0.02,
-                                   boundary="dummy_adami2012")
+                                   boundary="dummy_adami2012", density_filter="delta_sph_molteni2009")
     x_wall = sim.walls[0][:, 0].max()
     pts = [[x_wall, 0.05], [x_wall, 0.1], [0.2, 0.0], [0.2, 0.05], [0.2, 0.1]]
     sim.set_probes(pts, interval=0.0, kinds=["wall"] * 3 + ["interpolate"] * 2, radius=[0.02] * 5,
@@ -90,7 +90,8 @@ def test_dummy_walls_hold_a_dam_break_2d():
 
 def test_dummy_walls_are_checked():
     fluid = np.array([[0.05, 0.05]])
-    params = riada.PhysicsParams(dp=0.01, cs_min=5.0, gravity=(0.0, -9.81), boundary="dummy_adami2012")
+    params = riada.PhysicsParams(dp=0.01, cs_min=5.0, gravity=(0.0, -9.81), boundary="dummy_adami2012",
+                                 density_filter="none")
     with pytest.raises(ValueError, match="dummy_pos and dummy_normal are needed"):
         riada.Simulation(fluid, np.zeros((0, 2)), np.zeros((0, 2)), params)
     lj = riada.PhysicsParams(dp=0.01, cs_min=5.0, gravity=(0.0, -9.81))
@@ -99,3 +100,10 @@ def test_dummy_walls_are_checked():
     with pytest.raises(ValueError, match="dummy wall particle 0 at .* outside the domain box"):
         riada.Simulation(fluid, np.zeros((0, 2)), np.zeros((0, 2)), params, dummy_pos=[[5.0, 0.0]],
                          dummy_normal=[[0.0, 1.0]], domain=([0.0, 0.0], [1.0, 1.0]))
+
+
+def test_dummy_walls_refuse_the_sigma_clip():
+    """The clip caps densities, so an impact cannot build the wall pressure that stops a jet:
+    the H30 dam break at dp = 0.02 m lost 33 particles through the far wall by t = 1.1 s."""
+    with pytest.raises(ValueError, match="does not go with density_filter = 'sigma_clip'"):
+        riada.PhysicsParams(dp=0.01, cs_min=5.0, boundary="dummy_adami2012", density_filter="sigma_clip")

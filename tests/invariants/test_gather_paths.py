@@ -16,7 +16,7 @@ CASES = {
     "tensile": {"tensile_eps": 0.2},
     "shifting+alpha_vor": {"shifting_A": 2.0, "viscosity": "alpha_vor"},
     "damping": {"damping": 2.0},
-    "dummy_walls": {"boundary": "dummy_adami2012"},
+    "dummy_walls": {"boundary": "dummy_adami2012", "density_filter": "none"},
     "dummy_walls+delta+alpha_vor": {"boundary": "dummy_adami2012", "density_filter": "delta_sph_molteni2009",
                                     "viscosity": "alpha_vor"},
 }

@@ -28,7 +28,8 @@ def test_schema_lists_every_section_with_defaults():
 def test_check_reports_counts():
     r = cli("check", CASES / "lobovsky_h30_dp0.02.toml")
     assert r.returncode == 0 and "3150" in r.stdout and "26946" in r.stdout
-    r = cli("check", CASES / "lobovsky_h30_dp0.02.toml", "--set", "physics.boundary=dummy_adami2012")
+    r = cli("check", CASES / "lobovsky_h30_dp0.02.toml", "--set", "physics.boundary=dummy_adami2012",
+            "--set", "physics.density_filter=delta_sph_molteni2009")
     assert r.returncode == 0 and "dummy walls" in r.stdout and "14452" in r.stdout
 
 

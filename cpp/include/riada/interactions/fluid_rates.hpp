@@ -186,9 +186,12 @@ struct FluidRates {
 
   // One dummy b within 2h (Adami et al. 2012, interactions/dummy_pressure.hpp): the
   // continuity and momentum pair terms with v_b = 0 (static walls), p_b = p_w,
-  // rho_b = rho_w and m_b = m (dummies sit on the fluid lattice). XSPH, vorticity and
-  // delta-SPH stay fluid-only, as in Adami et al. 2012. Adds to cont, acc and D.
-  RIADA_HD void dummy_pair(const Self& A, Index b, Real& cont, Real* acc, Real* D) const {
+  // rho_b = rho_w and m_b = m (dummies sit on the fluid lattice). XSPH and vorticity
+  // stay fluid-only, as in Adami et al. 2012. delta-SPH takes the dummies in: rho_w
+  // continues the fluid's hydrostatic density into the wall, and without them the
+  // diffusion of a truncated support drains the density next to a floor (-7 % on a
+  // still-water floor, docs/theory/walls.md). Adds to cont, diff, acc and D.
+  RIADA_HD void dummy_pair(const Self& A, Index b, Real& cont, Real& diff, Real* acc, Real* D) const {
     Vec<Dim> rab;
     for (int d = 0; d < Dim; ++d) rab[d] = A.r[d] - dummy.pos[static_cast<std::size_t>(d) * dummy.n + b];
     const Real r2 = norm2(rab);
@@ -198,6 +201,7 @@ struct FluidRates {
     const Real pi = visc.pi_ab(vr, r2, A.alpha, cs, Real(0.5) * (A.rho + rho_b));
     const Real fp = -mF * (A.P + dummy_p[b] / (rho_b * rho_b) + pi);
     cont += mF * vr;
+    if (use_delta) diff += delta.term(A.rho, rho_b, r2 * kernel.f(sqrt(r2)), r2, mass / rho_b);
     for (int d = 0; d < Dim; ++d) acc[d] += fp * rab[d], D[d] += mF * rab[d];
   }
 
@@ -220,7 +224,7 @@ struct FluidRates {
       neighbors::for_each_neighbor_run(grid, dummy_cell_start, c, [&](Index b0, Index b1) {
         for (Index b = b0; b < b1; ++b) {
           Vec<Dim> rab = A.r - dummy.r(b);
-          if (norm2(rab) < supp2) dummy_pair(A, b, s.cont, s.acc, s.D);
+          if (norm2(rab) < supp2) dummy_pair(A, b, s.cont, s.diff, s.acc, s.D);
         }
       });
     finish(A, c, s);
@@ -271,16 +275,17 @@ struct FluidRates {
   }
 
   void add_dummy_hits(const Self& A, const Index* hit, int nh, PairSums& s) const {
-    Real cont = 0, a0 = 0, a1 = 0, a2 = 0, D0 = 0, D1 = 0, D2 = 0;
+    Real cont = 0, diff = 0, a0 = 0, a1 = 0, a2 = 0, D0 = 0, D1 = 0, D2 = 0;
     const FluidRates f = *this;  // local copies, as in add_hits
     const Self Al = A;
-#pragma omp simd reduction(+ : cont, a0, a1, a2, D0, D1, D2)
+#pragma omp simd reduction(+ : cont, diff, a0, a1, a2, D0, D1, D2)
     for (int k = 0; k < nh; ++k) {
-      Real c = 0, acc[3] = {}, D[3] = {};
-      f.dummy_pair(Al, hit[k], c, acc, D);
-      cont += c, a0 += acc[0], a1 += acc[1], a2 += acc[2], D0 += D[0], D1 += D[1], D2 += D[2];
+      Real c = 0, df = 0, acc[3] = {}, D[3] = {};
+      f.dummy_pair(Al, hit[k], c, df, acc, D);
+      cont += c, diff += df, a0 += acc[0], a1 += acc[1], a2 += acc[2], D0 += D[0], D1 += D[1], D2 += D[2];
     }
     s.cont += cont;
+    s.diff += diff;
     s.acc[0] += a0, s.acc[1] += a1, s.acc[2] += a2;
     s.D[0] += D0, s.D[1] += D1, s.D[2] += D2;
   }
