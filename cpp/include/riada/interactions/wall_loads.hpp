@@ -33,6 +33,15 @@ RIADA_HD int wall_bin(const Vec<Dim>& n) {
   return 2 * best + (n[best] < Real(0) ? 1 : 0);
 }
 
+// A force k r_ab on the wall particle b (r_ab = r_a - r_b), added to b's bin as the
+// component along -e_d (bin 2d) or +e_d (bin 2d + 1): positive = pushes the wall outwards.
+template <int Dim>
+RIADA_HD void add_load(WallLoadSums<Dim>& s, const Vec<Dim>& n_b, const Vec<Dim>& rab, double k) {
+  const int bin = wall_bin<Dim>(n_b);
+  const int d = bin / 2;
+  s.f[bin] += (bin & 1) ? k * double(rab[d]) : -k * double(rab[d]);
+}
+
 template <int Dim>
 struct WallLoads {
   physics::LennardJones lj;
@@ -51,10 +60,7 @@ struct WallLoads {
                                     [&](Index b, const Vec<Dim>& rab, Real r2) {
                                       const Real k = lj.factor(r2);
                                       if (k == Real(0)) return;
-                                      const int bin = wall_bin<Dim>(wall.nrm(b));
-                                      const int d = bin / 2;
-                                      // force on the wall = -m k r_ab; its component along -e_d (bin 2d) or +e_d (2d+1)
-                                      s.f[bin] += double(mass * k) * ((bin & 1) ? -double(rab[d]) : double(rab[d]));
+                                      add_load<Dim>(s, wall.nrm(b), rab, -double(mass * k));  // on the wall: -m k r_ab
                                     });
     return s;
   }
@@ -87,9 +93,7 @@ struct DummyWallLoads {
                                       const Real rho_w = dummy_rho[w];
                                       const double kf = double(mass) * double(mass * kernel.f(sqrt(r2)) *
                                                                               (P_a + dummy_p[w] / (rho_w * rho_w)));
-                                      const int bin = wall_bin<Dim>(dummy.nrm(w));
-                                      const int d = bin / 2;
-                                      s.f[bin] += (bin & 1) ? kf * double(rab[d]) : -kf * double(rab[d]);
+                                      add_load<Dim>(s, dummy.nrm(w), rab, kf);
                                     });
     return s;
   }
