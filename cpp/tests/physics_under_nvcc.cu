@@ -4,7 +4,9 @@
 #include "riada/config.hpp"
 #include "riada/integrators/time_step.hpp"
 #include "riada/integrators/tvd_rk3_shu_osher1988.hpp"
+#include "riada/interactions/dummy_pressure.hpp"
 #include "riada/interactions/fluid_rates.hpp"
+#include "riada/interactions/wall_loads.hpp"
 #include "riada/neighbors/cell_grid.hpp"
 #include "riada/particles/fields.hpp"
 #include "riada/physics/density.hpp"
@@ -20,6 +22,19 @@ template <int Dim, class Kernel>
 __global__ void gather(riada::interactions::FluidRates<Dim, Kernel> f, riada::Index n) {
   const riada::Index a = blockIdx.x * blockDim.x + threadIdx.x;
   if (a < n) f(a);
+}
+
+// dummy walls (Adami et al. 2012): the p_w pass and their wall loads
+template <int Dim, class Kernel>
+__global__ void dummy_pressure(riada::interactions::DummyPressure<Dim, Kernel> dw, riada::Index n) {
+  const riada::Index w = blockIdx.x * blockDim.x + threadIdx.x;
+  if (w < n) dw(w);
+}
+
+template <int Dim, class Kernel>
+__global__ void dummy_loads(riada::interactions::DummyWallLoads<Dim, Kernel> dl, double* out, riada::Index n) {
+  const riada::Index a = blockIdx.x * blockDim.x + threadIdx.x;
+  if (a < n) out[a] = dl(a).f[0];
 }
 
 __global__ void formulas(float* out) {
@@ -40,3 +55,5 @@ template __global__ void nvcc_check::gather<2, riada::physics::WendlandC2<2>>(ri
 template __global__ void nvcc_check::gather<3, riada::physics::WendlandC2<3>>(riada::interactions::FluidRates<3, riada::physics::WendlandC2<3>>, riada::Index);
 template __global__ void nvcc_check::gather<2, riada::physics::CubicSpline<2>>(riada::interactions::FluidRates<2, riada::physics::CubicSpline<2>>, riada::Index);
 template __global__ void nvcc_check::gather<3, riada::physics::CubicSpline<3>>(riada::interactions::FluidRates<3, riada::physics::CubicSpline<3>>, riada::Index);
+template __global__ void nvcc_check::dummy_pressure<3, riada::physics::WendlandC2<3>>(riada::interactions::DummyPressure<3, riada::physics::WendlandC2<3>>, riada::Index);
+template __global__ void nvcc_check::dummy_loads<3, riada::physics::WendlandC2<3>>(riada::interactions::DummyWallLoads<3, riada::physics::WendlandC2<3>>, double*, riada::Index);
