@@ -83,8 +83,9 @@ class PhysicsParams(BaseModel):
         "which take no part in the density or pressure sums; 'dummy_adami2012' = layers of dummy particles "
         "behind every tank and box face that enter continuity and momentum with the pressure the fluid "
         "extrapolates to them (Adami, Hu & Adams 2012), so that the fluid next to a wall keeps its kernel "
-        "support and wall pressures are those of the fluid; the Lennard-Jones force is then off "
-        "(docs/theory/walls.md)")
+        "support and wall pressures are those of the fluid; the Lennard-Jones force then only acts as a "
+        "backstop within r0 = dp/2 of the wall particles, where no fluid comes unless it is punching "
+        "through (docs/theory/walls.md)")
     dummy_layers: int | None = Field(
         None, ge=1, le=8, description="dummy walls: lattice layers behind each face, the face's own plane "
         "included; default ceil(2h/dp - 1), enough for the first fluid layer (one dp off the face)")
@@ -93,7 +94,8 @@ class PhysicsParams(BaseModel):
     lj_D: float = Field(5.0, ge=0, description="Lennard-Jones wall strength D (m^2/s^2), paper eq. 6")
     lj_p1: int = Field(4, ge=1, description="Lennard-Jones exponent p1")
     lj_p2: int = Field(2, ge=1, description="Lennard-Jones exponent p2")
-    lj_r0: float | None = Field(None, gt=0, description="Lennard-Jones cut-off r0 (m); default dp - 0.1 mm")
+    lj_r0: float | None = Field(None, gt=0, description="Lennard-Jones cut-off r0 (m); default dp - 0.1 mm, or dp/2 "
+                                "next to dummy walls (boundary = 'dummy_adami2012': a backstop)")
     density_filter: DensityFilterName = Field("sigma_clip", description="density treatment")
     sigma_k: float = Field(2.0, gt=0, description="sigma clip: densities clipped to mean +- sigma_k * std")
     delta: float = Field(0.1, ge=0, description="delta-SPH coefficient (Molteni & Colagrossi 2009)")
@@ -168,7 +170,11 @@ class PhysicsParams(BaseModel):
 
     @property
     def resolved_lj_r0(self) -> float:
-        return self.lj_r0 if self.lj_r0 is not None else self.dp - 1e-4
+        """r0 of the Lennard-Jones force: dp - 0.1 mm (the paper's) next to Lennard-Jones walls;
+        next to dummy walls a backstop at dp/2, the effective wall (walls.md)."""
+        if self.lj_r0 is not None:
+            return self.lj_r0
+        return 0.5 * self.dp if self.boundary == "dummy_adami2012" else self.dp - 1e-4
 
     def to_core(self, dim: int, domain_lo, domain_hi):
         """The C++ SolverParams for a run in `dim` dimensions over the box [lo, hi)."""
@@ -182,8 +188,6 @@ class PhysicsParams(BaseModel):
         p.alpha, p.beta, p.eta2_factor, p.xsph_eps = self.alpha, self.beta, self.eta2_factor, self.xsph_eps
         p.gravity = list(self.gravity) + [0.0] * (3 - dim)
         p.lj_D, p.lj_r0, p.lj_p1, p.lj_p2 = self.lj_D, self.resolved_lj_r0, self.lj_p1, self.lj_p2
-        if self.boundary == "dummy_adami2012":  # the dummies hold the fluid; the wall particles only watch
-            p.lj_D = 0.0
         p.dummy_p_min = self.dummy_p_min
         p.density_filter = getattr(_core.DensityFilter, self.density_filter)
         p.sigma_k, p.delta = self.sigma_k, self.delta

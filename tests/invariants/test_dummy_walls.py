@@ -65,14 +65,15 @@ def test_still_water_against_dummy_walls_is_hydrostatic(still_2d):
     assert np.percentile(np.linalg.norm(sim.fields["velocity"], axis=1), 99) < 0.03 * u
 
 
-def test_lennard_jones_is_off_and_the_fluid_keeps_its_lattice_distance(still_2d):
-    """With dummies the Lennard-Jones force is off (lj_D = 0 in the core): the first
-    layer, one dp off the face, stays there instead of sinking into the wall potential."""
+def test_lennard_jones_is_a_backstop_and_the_fluid_keeps_its_lattice_distance(still_2d):
+    """With dummies the Lennard-Jones force acts within r0 = dp/2 only (the effective wall):
+    the first layer, one dp off the face, never feels it and stays there instead of sinking
+    into the wall potential."""
     sim = still_2d[0]
-    assert sim._solver.params.lj_D == 0.0
+    dp = sim.params.dp
+    assert sim._solver.params.lj_r0 == pytest.approx(0.5 * dp) and sim._solver.params.lj_D == 5.0
     pos = sim.fields["position"]
     x_wall = sim.walls[0][:, 0].max()
-    dp = sim.params.dp
     gap = min(pos[:, 1].min(), pos[:, 0].min(), x_wall - pos[:, 0].max())
     assert 0.6 * dp < gap < 1.2 * dp
 
