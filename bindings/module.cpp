@@ -263,7 +263,8 @@ NB_MODULE(_core, m) {
   nb::enum_<riada::DensityFilter>(m, "DensityFilter")
       .value("none", riada::DensityFilter::none)
       .value("sigma_clip", riada::DensityFilter::sigma_clip)
-      .value("delta_sph_molteni2009", riada::DensityFilter::delta_sph_molteni2009);
+      .value("delta_sph_molteni2009", riada::DensityFilter::delta_sph_molteni2009)
+      .value("delta_sph_fourtakas2019", riada::DensityFilter::delta_sph_fourtakas2019);
   nb::enum_<riada::Viscosity>(m, "Viscosity")
       .value("constant", riada::Viscosity::constant)
       .value("alpha_vor", riada::Viscosity::alpha_vor);

@@ -303,7 +303,10 @@ void Solver<Dim, Kernel>::gather_rates(bool wall_check, bool shift, bool vort) {
   f.visc = physics::Monaghan1994::make(h, Real(p_.beta), Real(p_.eta2_factor));
   f.xsph = physics::XSPH{Real(p_.xsph_eps), p_.xsph_bounded};
   f.delta = physics::DeltaSPHMolteni2009::make(Real(p_.delta), h, Real(cs_));
-  f.use_delta = p_.density_filter == DensityFilter::delta_sph_molteni2009;
+  f.use_delta = p_.density_filter == DensityFilter::delta_sph_molteni2009 ||
+                p_.density_filter == DensityFilter::delta_sph_fourtakas2019;
+  if (p_.density_filter == DensityFilter::delta_sph_fourtakas2019)  // hydrostatic part left out (density.hpp)
+    for (int d = 0; d < Dim; ++d) f.delta.g_over_cs2[d] = Real(p_.rho0 * p_.gravity[d] / (cs_ * cs_));
   f.lj = physics::LennardJones::make(Real(p_.lj_D), Real(p_.lj_r0), p_.lj_p1, p_.lj_p2);
   f.grid = grid_;
   f.cell_start = cell_start_.data();

@@ -10,7 +10,7 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-DensityFilterName = Literal["none", "sigma_clip", "delta_sph_molteni2009"]
+DensityFilterName = Literal["none", "sigma_clip", "delta_sph_molteni2009", "delta_sph_fourtakas2019"]
 KernelName = Literal["wendland_c2", "cubic_spline"]
 
 
@@ -96,7 +96,10 @@ class PhysicsParams(BaseModel):
     lj_p2: int = Field(2, ge=1, description="Lennard-Jones exponent p2")
     lj_r0: float | None = Field(None, gt=0, description="Lennard-Jones cut-off r0 (m); default dp - 0.1 mm, or dp/2 "
                                 "next to dummy walls (boundary = 'dummy_adami2012': a backstop)")
-    density_filter: DensityFilterName = Field("sigma_clip", description="density treatment")
+    density_filter: DensityFilterName = Field(
+        "sigma_clip", description="density treatment: 'sigma_clip' (the paper's), 'delta_sph_molteni2009' "
+        "(density diffusion), 'delta_sph_fourtakas2019' (the same without its hydrostatic part, so that water "
+        "at rest is not diffused: the choice for dummy walls), 'none' (docs/theory/density_filter.md)")
     sigma_k: float = Field(2.0, gt=0, description="sigma clip: densities clipped to mean +- sigma_k * std")
     delta: float = Field(0.1, ge=0, description="delta-SPH coefficient (Molteni & Colagrossi 2009)")
     C_cv: float = Field(
@@ -151,7 +154,7 @@ class PhysicsParams(BaseModel):
                 "boundary = 'dummy_adami2012' does not go with density_filter = 'sigma_clip': the clip caps every "
                 "density at mean + sigma_k std, so a wall impact cannot build the pressure that stops the jet, and "
                 "the dummies let it through (H30 dam break, dp = 0.02 m: 33 particles through the far wall by "
-                "t = 1.1 s). Use density_filter = 'delta_sph_molteni2009' (or 'none') with dummy walls "
+                "t = 1.1 s). Use density_filter = 'delta_sph_fourtakas2019' (or 'delta_sph_molteni2009', 'none') with dummy walls "
                 "(docs/theory/walls.md)")
         r0 = self.resolved_lj_r0
         if r0 <= 0 or r0 > 2 * self.h:

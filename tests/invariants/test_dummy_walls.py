@@ -3,11 +3,12 @@ docs/theory/walls.md "Dummy walls"): layers of fixed particles behind every face
 enter continuity and momentum with the pressure the fluid extrapolates to them.
 
 Measured on the 2D tank below (0.4 m, 0.2 m of water, dp = 0.01 m, alpha = 0.02,
-delta-SPH), between t = 1.1 and 2 s, no settling: floor load 0.977-0.998 of the weight,
-side-wall loads +1.5 % of the hydrostatic thrust, wall probes +1.7 % (floor), -1.9 % and
--4.5 % (side wall at 5 and 10 cm), interpolated probes +1.0 % and -0.3 %, 99th percentile
-|v| 2.1 % of sqrt(g H). The Lennard-Jones walls need a 3 s settling before they hold
-these tolerances, and their wall probes read -5 % (test_paper_models_engine.py)."""
+delta-SPH of Fourtakas et al. 2019), between t = 1.1 and 2 s, no settling: floor load
+0.978-0.997 of the weight, side-wall loads +1.6 % of the hydrostatic thrust, wall probes
++2.7 % (floor), -0.8 % and -2.6 % (side wall at 5 and 10 cm), interpolated probes +2.3 % and
++1.7 %, 99th percentile |v| 1.8 % of sqrt(g H), free surface 0.3 mm above its start. The
+Lennard-Jones walls need a 3 s settling before they hold these tolerances, and their wall
+probes read -5 % (test_paper_models_engine.py)."""
 
 import numpy as np
 import pytest
@@ -20,7 +21,7 @@ G = 9.81
 @pytest.fixture(scope="module")
 def still_2d():
     sim = riada.setups.still_water(length=0.4, depth=0.2, dp=0.01, dim=2, threads=1, alpha=0.02,
-                                   boundary="dummy_adami2012", density_filter="delta_sph_molteni2009")
+                                   boundary="dummy_adami2012", density_filter="delta_sph_fourtakas2019")
     x_wall = sim.walls[0][:, 0].max()
     pts = [[x_wall, 0.05], [x_wall, 0.1], [0.2, 0.0], [0.2, 0.05], [0.2, 0.1]]
     sim.set_probes(pts, interval=0.0, kinds=["wall"] * 3 + ["interpolate"] * 2, radius=[0.02] * 5,
@@ -63,6 +64,25 @@ def test_still_water_against_dummy_walls_is_hydrostatic(still_2d):
     np.testing.assert_allclose(p, expect, rtol=0.06)  # wall probes (mean p_w of a patch) and interpolated
     u = np.sqrt(G * H)
     assert np.percentile(np.linalg.norm(sim.fields["velocity"], axis=1), 99) < 0.03 * u
+
+
+def test_fourtakas_diffusion_leaves_water_at_rest_alone(still_2d):
+    """At rest (v = 0) the density rate is the diffusion term alone. Molteni & Colagrossi's
+    diffuses the hydrostatic density gradient where the support is cut (the free surface):
+    measured max |drho/dt| 82 kg/m^3/s, mean +4.1, and the water level rises 2 mm in 2 s.
+    Fourtakas et al. (2019) take the hydrostatic part out: max 9.1, mean -0.18."""
+    rates = {}
+    for df in ("delta_sph_molteni2009", "delta_sph_fourtakas2019"):
+        sim = riada.setups.still_water(length=0.4, depth=0.2, dp=0.01, dim=2, threads=1,
+                                       boundary="dummy_adami2012", density_filter=df)
+        sim._solver.evaluate_rates()
+        rates[df] = np.array(sim._solver.drho(), dtype=float)
+    m, f = rates["delta_sph_molteni2009"], rates["delta_sph_fourtakas2019"]
+    assert np.abs(f).max() < 0.2 * np.abs(m).max()
+    assert abs(f.mean()) < 0.5 < m.mean()
+    sim = still_2d[0]
+    surface = sim.fields["position"][:, -1].max() + 0.5 * sim.params.dp
+    assert surface == pytest.approx(0.205, abs=1e-3)  # the top layer at 0.20 m, + dp/2, at t = 0
 
 
 def test_lennard_jones_is_a_backstop_and_the_fluid_keeps_its_lattice_distance(still_2d):

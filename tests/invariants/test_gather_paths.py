@@ -19,6 +19,8 @@ CASES = {
     "dummy_walls": {"boundary": "dummy_adami2012", "density_filter": "none"},
     "dummy_walls+delta+alpha_vor": {"boundary": "dummy_adami2012", "density_filter": "delta_sph_molteni2009",
                                     "viscosity": "alpha_vor"},
+    "fourtakas": {"density_filter": "delta_sph_fourtakas2019"},
+    "dummy_walls+fourtakas": {"boundary": "dummy_adami2012", "density_filter": "delta_sph_fourtakas2019"},
 }
 
 

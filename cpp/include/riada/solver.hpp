@@ -17,7 +17,7 @@
 
 namespace riada {
 
-enum class DensityFilter : int { none = 0, sigma_clip = 1, delta_sph_molteni2009 = 2 };
+enum class DensityFilter : int { none = 0, sigma_clip = 1, delta_sph_molteni2009 = 2, delta_sph_fourtakas2019 = 3 };
 enum class Viscosity : int { constant = 0, alpha_vor = 1 };
 using physics::CorrectionKind;
 

@@ -173,7 +173,7 @@ struct FluidRates {
       for (int d = 0; d < 3; ++d) t.curl[d] = curl.c[d];
     }
     if (feat.extras) {
-      if (use_delta) t.diff = delta.term(A.rho, rho_b, r2 * F, r2, mass / rho_b);
+      if (use_delta) t.diff = delta.term<Dim>(A.rho, rho_b, rab, r2 * F, r2, mass / rho_b);
       if (out.gradc) {
         const Real V_b = mass / rho_b;
         const Real sw = shifting.weight(V_b, w) * F;
@@ -201,7 +201,7 @@ struct FluidRates {
     const Real pi = visc.pi_ab(vr, r2, A.alpha, cs, Real(0.5) * (A.rho + rho_b));
     const Real fp = -mF * (A.P + dummy_p[b] / (rho_b * rho_b) + pi);
     cont += mF * vr;
-    if (use_delta) diff += delta.term(A.rho, rho_b, r2 * kernel.f(sqrt(r2)), r2, mass / rho_b);
+    if (use_delta) diff += delta.term<Dim>(A.rho, rho_b, rab, r2 * kernel.f(sqrt(r2)), r2, mass / rho_b);
     for (int d = 0; d < Dim; ++d) acc[d] += fp * rab[d], D[d] += mF * rab[d];
   }
 
