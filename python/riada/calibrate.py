@@ -85,6 +85,9 @@ def run_trial(case_path: Path, overrides: list[str], param: str, value: float, o
         Simulation.from_case(case, threads=threads).run(run_dir, callback=callback)
     r = read_run(run_dir)
     status = r.info.get("status", "?")
+    if status == "interrupted":  # Ctrl-C or SIGTERM during the trial: stop the calibration, not just the trial
+        raise KeyboardInterrupt(f"the trial {param} = {value:.6g} was interrupted ({run_dir}); the finished trials "
+                                "are kept, and the same --out continues the calibration")
     impacts = run_impacts(r, **(impact_kw or {})).count if status == "finished" else None
     e_inj = float(r.timeseries["e_injected"].iloc[-1]) if "e_injected" in r.timeseries else 0.0
     return Trial(value, impacts, status, str(run_dir), float(r.info.get("wall_s", 0.0)), e_inj)

@@ -203,6 +203,9 @@ def calibrate(case: Annotated[Path, typer.Argument(help="case file (TOML); its r
                               batch=batch, evaluate_many=many)
     except CaseError as e:
         _fail(e)
+    except KeyboardInterrupt as e:
+        err.print(f"[bold red]interrupted:[/] {escape(str(e) or 'calibration stopped')}", highlight=False, soft_wrap=True)
+        raise typer.Exit(130)
     finally:
         if client is not None:
             client.close()

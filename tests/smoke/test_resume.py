@@ -134,3 +134,21 @@ def test_sigterm_writes_a_checkpoint_and_marks_the_run_interrupted(tmp_path):
     assert info["status"] == "interrupted" and "SIGTERM" in info["message"]
     state, _ = read_checkpoint(out / "checkpoint.h5")
     assert 0.22 <= state["t"] < 20
+
+
+def test_sigterm_stops_a_calibration_not_just_its_trial(tmp_path):
+    """SIGTERM to `riada calibrate` ends the running trial as an interrupted run and then
+    the calibration itself (exit 130), instead of going on with the next trial."""
+    case = CASES / "dam_break_2d.toml"
+    out = tmp_path / "cal"
+    p = subprocess.Popen(riada("calibrate", case, "--target-impacts", "3", "--out", out, "--threads", "1",
+                               "--set", "physics.dp=0.02", "--set", "run.t_end=20",
+                               "--set", "physics.correction.kind=energy"),
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    wait_for_time(out / "coef_0", 0.1, p)
+    p.terminate()
+    stdout, stderr = p.communicate(timeout=60)
+    assert p.returncode == 130, (stdout, stderr)
+    assert "interrupted" in stderr and "Traceback" not in stderr
+    assert not any(d.name != "coef_0" for d in out.iterdir() if d.is_dir())  # no next trial started
+    assert json.loads((out / "coef_0" / "run.json").read_text())["status"] == "interrupted"
