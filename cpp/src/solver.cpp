@@ -189,6 +189,21 @@ void Solver<Dim, Kernel>::set_dummy_walls(std::vector<Real> pos, std::vector<Rea
 }
 
 template <int Dim, class Kernel>
+interactions::DummyPressure<Dim, Kernel> Solver<Dim, Kernel>::dummy_pressure_functor(const physics::TaitEOS& eos) const {
+  // p_w of the dummies from the fluid as it is now (the cell lists must be those of the current positions)
+  interactions::DummyPressure<Dim, Kernel> dw{};
+  dw.kernel = Kernel::make(Real(p_.h));
+  dw.eos = eos;
+  dw.grid = grid_;
+  dw.cell_start = cell_start_.data();
+  dw.fluid = particles::FluidView<Dim>{pos_.data(), vel_.data(), rho_.data(), nullptr, nullptr, n_};
+  dw.dummy = dummy_view();
+  for (int d = 0; d < Dim; ++d) dw.gravity[d] = Real(p_.gravity[d]);
+  dw.p_min = Real(p_.dummy_p_min);
+  return dw;
+}
+
+template <int Dim, class Kernel>
 double Solver<Dim, Kernel>::wall_reach() const {
   // Lennard-Jones acts within r0; shifting needs the nearest wall normal within 2h
   return p_.shifting_A > 0 ? std::max(p_.lj_r0, 2.0 * p_.h) : p_.lj_r0;
@@ -236,15 +251,7 @@ void Solver<Dim, Kernel>::compute_stage_fields() {
   Real* out = prho2_.data();
   be::parallel_for(n_active_, [&](std::int64_t i) { out[i] = eos.pressure(rho[i]) / (rho[i] * rho[i]); });
   if (nd_ > 0) {  // dummy walls: p_w from the fluid of this stage (the cell lists are fresh)
-    interactions::DummyPressure<Dim, Kernel> dw;
-    dw.kernel = Kernel::make(Real(p_.h));
-    dw.eos = eos;
-    dw.grid = grid_;
-    dw.cell_start = cell_start_.data();
-    dw.fluid = particles::FluidView<Dim>{pos_.data(), vel_.data(), rho_.data(), nullptr, nullptr, n_};
-    dw.dummy = dummy_view();
-    for (int d = 0; d < Dim; ++d) dw.gravity[d] = Real(p_.gravity[d]);
-    dw.p_min = Real(p_.dummy_p_min);
+    interactions::DummyPressure<Dim, Kernel> dw = dummy_pressure_functor(eos);
     dw.p_out = dp_w_.data();
     dw.rho_out = drho_w_.data();
     be::parallel_for(nd_, [&](std::int64_t w) { dw(static_cast<Index>(w)); });
@@ -499,15 +506,7 @@ std::vector<double> Solver<Dim, Kernel>::probe_values() const {
   wp.fluid = pr.fluid;
   wp.wall = particles::BoundaryView<Dim>{wpos_.data(), wnrm_.data(), nb_};
   wp.mass = Real(mass_);
-  interactions::DummyPressure<Dim, Kernel> dw;  // dummy walls: a patch reads its mean p_w
-  dw.kernel = pr.kernel;
-  dw.eos = pr.eos;
-  dw.grid = grid_;
-  dw.cell_start = cell_start_.data();
-  dw.fluid = pr.fluid;
-  dw.dummy = dummy_view();
-  for (int d = 0; d < Dim; ++d) dw.gravity[d] = Real(p_.gravity[d]);
-  dw.p_min = Real(p_.dummy_p_min);
+  const interactions::DummyPressure<Dim, Kernel> dw = dummy_pressure_functor(pr.eos);  // dummy walls: a patch reads its mean p_w
   std::vector<double> out(n_probe_);
   const Index k = static_cast<Index>(n_probe_);
   for (Index j = 0; j < k; ++j) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "riada/config.hpp"
+#include "riada/interactions/dummy_pressure.hpp"
 #include "riada/interactions/fluid_rates.hpp"
 #include "riada/neighbors/cell_grid.hpp"
 #include "riada/physics/alpha_vor.hpp"
@@ -173,6 +174,7 @@ class Solver {
   void ensure_buffers();
   physics::AlphaVorLopez2010 alpha_vor() const;
   double wall_reach() const;
+  interactions::DummyPressure<Dim, Kernel> dummy_pressure_functor(const physics::TaitEOS& eos) const;
   void apply_shift(double dt);
   physics::ShiftingLind2012 shifting() const;
   void update_stage(int stage, double dt);

@@ -195,13 +195,14 @@ struct FluidRates {
     Vec<Dim> rab;
     for (int d = 0; d < Dim; ++d) rab[d] = A.r[d] - dummy.pos[static_cast<std::size_t>(d) * dummy.n + b];
     const Real r2 = norm2(rab);
-    const Real mF = mass * kernel.f(sqrt(r2));
+    const Real F = kernel.f(sqrt(r2));
+    const Real mF = mass * F;
     const Real rho_b = dummy_rho[b];
     const Real vr = dot(A.v, rab);
     const Real pi = visc.pi_ab(vr, r2, A.alpha, cs, Real(0.5) * (A.rho + rho_b));
     const Real fp = -mF * (A.P + dummy_p[b] / (rho_b * rho_b) + pi);
     cont += mF * vr;
-    if (use_delta) diff += delta.term<Dim>(A.rho, rho_b, rab, r2 * kernel.f(sqrt(r2)), r2, mass / rho_b);
+    if (use_delta) diff += delta.term<Dim>(A.rho, rho_b, rab, r2 * F, r2, mass / rho_b);
     for (int d = 0; d < Dim; ++d) acc[d] += fp * rab[d], D[d] += mF * rab[d];
   }
 
