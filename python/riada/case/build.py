@@ -122,7 +122,7 @@ def _build(case: Case) -> Particles:
         wall_pos.append(pos)
         wall_nrm.append(nrm)
         wall_counts.append(len(pos))
-    dummy_pos, dummy_nrm = _dummies(case, tanks) if p.boundary == "dummy_adami2012" else (None, None)
+    dummy_pos, dummy_nrm = _dummies(case, tanks, origin) if p.boundary == "dummy_adami2012" else (None, None)
     wall_pos = np.concatenate(wall_pos) if wall_pos else np.zeros((0, dim))
     wall_nrm = np.concatenate(wall_nrm) if wall_nrm else np.zeros((0, dim))
     # tanks and boxes are carved analytically; STL walls by distance to their particles
@@ -207,11 +207,11 @@ def _build(case: Case) -> Particles:
                      counts, wall_counts, removed)
 
 
-def _dummies(case: Case, tanks) -> tuple[np.ndarray, np.ndarray]:
+def _dummies(case: Case, tanks, origin) -> tuple[np.ndarray, np.ndarray]:
     """Dummy wall particles of every tank and solid box (physics.boundary =
     "dummy_adami2012"): the lattice nodes on their faces and behind them. A node two
     items share (a box standing on a tank's floor) is kept once. STL walls have no
-    lattice to fill behind them."""
+    lattice to fill behind them. `origin`: the fluid lattice's anchor (_build)."""
     p = case.physics
     dp, layers = p.dp, p.resolved_dummy_layers
     tank_of = dict(tanks)
@@ -220,7 +220,7 @@ def _dummies(case: Case, tanks) -> tuple[np.ndarray, np.ndarray]:
         if isinstance(w, TankWalls):
             q, n = tank_of[i].dummy_particles(dp, layers)
         elif isinstance(w, SolidBox):
-            q, n = _solid_box_dummies(w, dp, layers, np.asarray(tanks[0][1].lo if tanks else np.zeros(case.dim)))
+            q, n = _solid_box_dummies(w, dp, layers, origin)
         else:
             raise CaseError(f"walls[{i}]: physics.boundary = 'dummy_adami2012' supports tanks and solid boxes, "
                             "not STL walls (use boundary = 'lennard_jones')")
