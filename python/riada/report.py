@@ -122,7 +122,10 @@ def write_report(run_dirs: list[str | Path], out: str | Path) -> Path:
                 ax.axhline(im.low, color="k", lw=0.6, ls=":")
                 for t in im.times:
                     ax.axvline(t, color="r", lw=0.8, alpha=0.6)
-                ax.set_title(f"{_label(r)}: {im.count} impacts (red; thresholds dashed/dotted)", fontsize=9)
+                for t in im.bursts:  # both walls at once: not counted (analysis.md rule 5)
+                    ax.axvline(t, color="grey", lw=0.8, ls="--", alpha=0.8)
+                extra = f", {len(im.bursts)} starts in bursts grey, not counted" if im.bursts else ""
+                ax.set_title(f"{_label(r)}: {im.count} impacts (red{extra}; thresholds dashed/dotted)", fontsize=9)
                 ax.set_ylim(0, max(6 * im.high, 1.0))
             else:
                 ax.set_title(_label(r), fontsize=9)
@@ -130,7 +133,8 @@ def write_report(run_dirs: list[str | Path], out: str | Path) -> Path:
             ax.legend(fontsize=7, loc="upper right")
         axs[-1, 0].set_xlabel("t (s)")
         save(fig, "wall_loads.png", "Fluid loads on the end walls and the impacts counted "
-             "(docs/theory/analysis.md: 0.05 s moving average, thresholds 2 and 1.25 F_rest).")
+             "(docs/theory/analysis.md: 0.05 s moving average, thresholds 2 and 1.25 F_rest; starts on both "
+             "walls within 0.1 s are a pressure burst, not counted).")
 
     # Fig. 11: Delta E / E_pi and the coefficient against dp
     corr = [w for w in rows if w["kind"] != "none" and w["dp"]]

@@ -122,3 +122,19 @@ def test_wall_impacts_alternate_drops_a_second_rise_on_the_same_wall():
     ts.loc[(t > 2.9) & (t < 3.1), "F_xlo"] += 60.0  # a splash on the upstream wall, 0.75 s after its hit
     assert wall_impacts(ts, F_rest=10.0).count == 5
     assert wall_impacts(ts, F_rest=10.0, alternate=True).count == 4
+
+
+def test_wall_impacts_a_burst_on_both_walls_at_once_is_not_a_front():
+    from riada.post import wall_impacts
+
+    ts = _sloshing_series(4)  # hits: hi 0.65, lo 2.15, hi 3.65, lo 5.15
+    t = ts["t"].to_numpy()
+    burst = 50.0 * np.exp(-((t - 7.0) / 0.05) ** 2)  # the whole tank rings: both walls loaded at t = 7 s
+    ts["F_xlo"] += burst
+    ts["F_xhi"] += np.roll(burst, 3)                   # 0.03 s later on the other wall
+    im = wall_impacts(ts, F_rest=10.0)
+    assert im.count == 4
+    assert len(im.bursts) == 2 and all(abs(b - 7.0) < 0.1 for b in im.bursts)
+    assert wall_impacts(ts, F_rest=10.0, burst_window=0.0).count == 6  # rule 4 off: two more
+    with pytest.raises(ValueError, match="burst_window"):
+        wall_impacts(ts, F_rest=10.0, burst_window=-1.0)

@@ -14,7 +14,13 @@ F_rest = rho0 g d^2 W / 2 with d = V / (L W) (2D: W = 1, loads per metre). Rules
    the previous impact on the same wall is the same run-up (a jet falling back);
 3. on the upstream wall nothing counts before the first impact on the downstream
    wall: until the front has come back, that wall's load is the collapsing column
-   itself, not a wave.
+   itself, not a wave;
+4. impacts that begin on both walls within `burst_window` (0.1 s) of each other are a
+   pressure burst, not a front, and neither counts (they are listed in `bursts`): one
+   front cannot be at both ends of the tank at once, it needs at least L / (2 sqrt(g H))
+   (about 0.5 s for H30, 0.33 s for H60) to cross. A burst is the whole water volume
+   ringing acoustically, which the paper preset's time step can let through
+   (docs/theory/time_step.md).
 The count is the number of impacts on both walls that begin by `t_end`.
 
 With `alternate=True` an impact counts only if the previous counted one was on the other
@@ -25,7 +31,7 @@ default; both counts are reported in docs/theory/ucorr.md.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
@@ -65,6 +71,7 @@ class Impacts:
     F_rest: float
     high: float
     low: float
+    bursts: list[float] = field(default_factory=list)  # starts dropped as pressure bursts (rule 4)
 
     @property
     def times(self) -> list[float]:
@@ -72,10 +79,14 @@ class Impacts:
 
 
 def wall_impacts(ts: pd.DataFrame, F_rest: float, high: float = 2.0, low: float = 1.25, window: float = 0.05,
-                 min_gap: float = 0.5, t_end: float | None = None, alternate: bool = False) -> Impacts:
-    """Impacts of the wave front on the two end walls (rules in the module doc)."""
+                 min_gap: float = 0.5, t_end: float | None = None, alternate: bool = False,
+                 burst_window: float = 0.1) -> Impacts:
+    """Impacts of the wave front on the two end walls (rules in the module doc;
+    burst_window = 0 turns rule 4 off)."""
     if F_rest <= 0:
         raise ValueError(f"F_rest must be positive, got {F_rest}")
+    if burst_window < 0:
+        raise ValueError(f"burst_window must be >= 0, got {burst_window}")
     for c in ("t", "F_xlo", "F_xhi"):
         if c not in ts:
             raise ValueError(f"time series has no column {c!r} (a run from before riada 0.1 wall loads?)")
@@ -87,6 +98,12 @@ def wall_impacts(ts: pd.DataFrame, F_rest: float, high: float = 2.0, low: float 
     lo_all = impact_times(t, smooth(t, ts["F_xlo"], window), high * F_rest, low * F_rest, min_gap)
     first = hi[0] if hi else np.inf
     lo = [x for x in lo_all if x > first]
+    bursts: list[float] = []
+    if burst_window > 0:  # after rule 3: the collapsing column's own load is not a burst
+        bursts = sorted([x for x in hi if any(abs(x - y) <= burst_window for y in lo)]
+                        + [y for y in lo if any(abs(x - y) <= burst_window for x in hi)])
+        hi = [x for x in hi if x not in bursts]
+        lo = [y for y in lo if y not in bursts]
     if alternate:
         events = sorted([(x, "hi") for x in hi] + [(x, "lo") for x in lo])
         kept, last = [], None
@@ -96,7 +113,7 @@ def wall_impacts(ts: pd.DataFrame, F_rest: float, high: float = 2.0, low: float 
                 last = wall
         hi = [x for x, w in kept if w == "hi"]
         lo = [x for x, w in kept if w == "lo"]
-    return Impacts(len(hi) + len(lo), lo, hi, F_rest, high * F_rest, low * F_rest)
+    return Impacts(len(hi) + len(lo), lo, hi, F_rest, high * F_rest, low * F_rest, bursts)
 
 
 def run_impacts(run, **kw) -> Impacts:
