@@ -6,7 +6,8 @@ calibration's results.csv, under validation/impacts/calibration/<name>/.
 
 The impact count and energy budget can then be recomputed without the run folders
 (riada.post.wall_impacts on the saved time series, with F_rest from run.json and the
-case)."""
+case). Trials run by hand (`riada run` into folders, CALIBRATION_DIR "-") get a
+results.csv of the same form as riada calibrate's, made from their run folders."""
 
 import json
 import shutil
@@ -25,6 +26,8 @@ def save(name: str, cal: Path, extra: list[Path]) -> None:
     if (cal / "results.csv").exists():
         shutil.copy(cal / "results.csv", out / "results.csv")
     runs = (sorted(p for p in cal.iterdir() if (p / "run.json").exists()) if cal.is_dir() else []) + extra
+    if not cal.is_dir() and extra:
+        _table_of_hand_runs(out / "results.csv", extra)
     for d in runs:
         r = riada.read_run(d)
         ts = r.timeseries[[c for c in COLUMNS if c in r.timeseries]]
@@ -35,6 +38,21 @@ def save(name: str, cal: Path, extra: list[Path]) -> None:
         info["walls"] = r.case.get("walls")  # open or closed tank (docs/theory/geometry.md)
         (out / f"{d.name}_run.json").write_text(json.dumps(info, indent=1) + "\n")
     print(f"saved {len(runs)} runs to {out}")
+
+
+def _table_of_hand_runs(path: Path, runs: list[Path]) -> None:
+    from riada.calibrate import Trial, _write_table
+    from riada.post import run_impacts
+
+    trials = []
+    for d in runs:
+        r = riada.read_run(d)
+        status = r.info.get("status", "?")
+        impacts = run_impacts(r).count if status == "finished" else None
+        e_inj = float(r.timeseries["e_injected"].iloc[-1]) if "e_injected" in r.timeseries else 0.0
+        coef = float(r.case["physics"].get("correction", {}).get("coef", 0.0))
+        trials.append(Trial(coef, impacts, status, str(path.parent / d.name), float(r.info.get("wall_s", 0.0)), e_inj))
+    _write_table(path, "physics.correction.coef", trials)
 
 
 if __name__ == "__main__":
