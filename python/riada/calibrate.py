@@ -72,7 +72,6 @@ def run_trial(case_path: Path, overrides: list[str], param: str, value: float, o
     """One whole run with `param` = value, in out/<param>=<value>/; an existing finished
     run there is read instead of run again."""
     from .io import read_run
-    from .post import run_impacts
     from .simulation import Simulation
 
     run_dir = out / f"{param.split('.')[-1]}_{_fmt(value)}"
@@ -83,11 +82,21 @@ def run_trial(case_path: Path, overrides: list[str], param: str, value: float, o
 
             shutil.rmtree(run_dir)  # an unfinished trial: start it again
         Simulation.from_case(case, threads=threads).run(run_dir, callback=callback)
-    r = read_run(run_dir)
-    status = r.info.get("status", "?")
-    if status == "interrupted":  # Ctrl-C or SIGTERM during the trial: stop the calibration, not just the trial
+    t = read_trial(run_dir, value, impact_kw)
+    if t.status == "interrupted":  # Ctrl-C or SIGTERM during the trial: stop the calibration, not just the trial
         raise KeyboardInterrupt(f"the trial {param} = {value:.6g} was interrupted ({run_dir}); the finished trials "
                                 "are kept, and the same --out continues the calibration")
+    return t
+
+
+def read_trial(run_dir: Path, value: float, impact_kw: dict | None = None) -> Trial:
+    """The Trial of a run folder: its impact count (None unless it finished), status,
+    wall time and injected energy."""
+    from .io import read_run
+    from .post import run_impacts
+
+    r = read_run(run_dir)
+    status = r.info.get("status", "?")
     impacts = run_impacts(r, **(impact_kw or {})).count if status == "finished" else None
     e_inj = float(r.timeseries["e_injected"].iloc[-1]) if "e_injected" in r.timeseries else 0.0
     return Trial(value, impacts, status, str(run_dir), float(r.info.get("wall_s", 0.0)), e_inj)

@@ -122,7 +122,7 @@ def write_report(run_dirs: list[str | Path], out: str | Path) -> Path:
                 ax.axhline(im.low, color="k", lw=0.6, ls=":")
                 for t in im.times:
                     ax.axvline(t, color="r", lw=0.8, alpha=0.6)
-                for t in im.bursts:  # both walls at once: not counted (analysis.md rule 5)
+                for t in im.bursts:  # both walls at once: a pressure burst, not counted (analysis.md)
                     ax.axvline(t, color="grey", lw=0.8, ls="--", alpha=0.8)
                 extra = f", {len(im.bursts)} starts in bursts grey, not counted" if im.bursts else ""
                 ax.set_title(f"{_label(r)}: {im.count} impacts (red{extra}; thresholds dashed/dotted)", fontsize=9)

@@ -41,17 +41,14 @@ def save(name: str, cal: Path, extra: list[Path]) -> None:
 
 
 def _table_of_hand_runs(path: Path, runs: list[Path]) -> None:
-    from riada.calibrate import Trial, _write_table
-    from riada.post import run_impacts
+    from riada.calibrate import _write_table, read_trial
 
     trials = []
     for d in runs:
-        r = riada.read_run(d)
-        status = r.info.get("status", "?")
-        impacts = run_impacts(r).count if status == "finished" else None
-        e_inj = float(r.timeseries["e_injected"].iloc[-1]) if "e_injected" in r.timeseries else 0.0
-        coef = float(r.case["physics"].get("correction", {}).get("coef", 0.0))
-        trials.append(Trial(coef, impacts, status, str(path.parent / d.name), float(r.info.get("wall_s", 0.0)), e_inj))
+        coef = float(riada.read_run(d).case["physics"].get("correction", {}).get("coef", 0.0))
+        t = read_trial(d, coef)
+        t.run_dir = str(path.parent / d.name)  # the saved trial's name, not the run folder
+        trials.append(t)
     _write_table(path, "physics.correction.coef", trials)
 
 

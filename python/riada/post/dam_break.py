@@ -71,7 +71,7 @@ class Impacts:
     F_rest: float
     high: float
     low: float
-    bursts: list[float] = field(default_factory=list)  # starts dropped as pressure bursts (rule 4)
+    bursts: list[float] = field(default_factory=list)  # starts dropped as pressure bursts (rule 4 above)
 
     @property
     def times(self) -> list[float]:
