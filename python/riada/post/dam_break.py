@@ -18,7 +18,7 @@ F_rest = rho0 g d^2 W / 2 with d = V / (L W) (2D: W = 1, loads per metre). Rules
 4. impacts that begin on both walls within `burst_window` (0.1 s) of each other are a
    pressure burst, not a front, and neither counts (they are listed in `bursts`): one
    front cannot be at both ends of the tank at once, it needs at least L / (2 sqrt(g H))
-   (about 0.5 s for H30, 0.33 s for H60) to cross. A burst is the whole water volume
+   (0.47 s for H30, 0.33 s for H60) to cross; analysis.md lists this as rule 5. A burst is the whole water volume
    ringing acoustically, which the paper preset's time step can let through
    (docs/theory/time_step.md).
 The count is the number of impacts on both walls that begin by `t_end`.
