@@ -21,6 +21,16 @@ def p_star(p, t, tu, column):
     return smooth(tu, np.interp(tu, t, p[column]) / (RHO * G * H), 1e-3)
 
 
+def history_in_band(Ta, P2, ref, a, b):
+    """How much of the onset-aligned sensor-2 signal on T in [a, b] lies in the experiment's
+    2.5-97.5 % band, and its RMS distance from the median (SOURCE.md, session 10)."""
+    m = (ref["T"] >= a) & (ref["T"] <= min(b, Ta[-1]))
+    s = np.interp(ref["T"][m].to_numpy(), Ta, P2)
+    inside = (s >= ref["p2_5"][m].to_numpy()) & (s <= ref["p97_5"][m].to_numpy())
+    rms = np.sqrt(np.mean((s - ref["median"][m].to_numpy()) ** 2))
+    return f"T {a}-{b}: {100 * inside.mean():.0f} % in, RMS {rms:.3f}"
+
+
 def case_on_built_wall():
     case = load(HERE / "case.toml")
     x_wall = float(riada.case.build_particles(case).wall_pos[:, 0].max())
@@ -111,6 +121,8 @@ def test_sensor2_plateau(run):
     rm = (ref["T"] >= 3.5) & (ref["T"] <= 4.5)
     print(f"sensor 2: onset T = {onset:.2f} (experiment 2.46), plateau {plateau:.3f} "
           f"(experiment median {ref['median'][rm].mean():.3f}, band 0.49-0.71)")
+    print("sensor 2 history against the experiment's 2.5-97.5 % band (not tested): "
+          + "; ".join(history_in_band(Ta, P2, ref, a, b) for a, b in ((2.46, 3.5), (3.5, 4.5), (2.46, 5.5))))
     pl = plt()
     fig, ax = pl.subplots(figsize=(8, 4))
     ax.fill_between(ref["T"], ref["p2_5"], ref["p97_5"], color="0.8", label="experiment 2.5-97.5 %")
