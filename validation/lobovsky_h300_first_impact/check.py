@@ -21,6 +21,14 @@ def p_star(p, t, tu, column):
     return smooth(tu, np.interp(tu, t, p[column]) / (RHO * G * H), 1e-3)
 
 
+def onset_aligned(tu, P2):
+    """T = t sqrt(g/H) shifted so that sensor 2's onset (its first filtered P* > 0.1) falls on
+    the experiment's T = 2.46 (../shared/validation/README.md), and the onset itself."""
+    Tu = tu * np.sqrt(G / H)
+    onset = Tu[np.argmax(P2 > 0.1)]
+    return Tu - onset + 2.46, onset
+
+
 def history_in_band(Ta, P2, ref, a, b):
     """How much of the onset-aligned sensor-2 signal on T in [a, b] lies in the experiment's
     2.5-97.5 % band, and its RMS distance from the median (SOURCE.md, session 10)."""
@@ -112,9 +120,7 @@ def test_sensor2_plateau(run):
     t = p["t"].to_numpy()
     tu = np.arange(0.0, t[-1], 1e-4)
     P2 = p_star(p, t, tu, "p_S2")
-    Tu = tu * np.sqrt(G / H)
-    onset = Tu[np.argmax(P2 > 0.1)]
-    Ta = Tu - onset + 2.46
+    Ta, onset = onset_aligned(tu, P2)
     m = (Ta >= 3.5) & (Ta <= 4.5)
     plateau = P2[m].mean()
     ref = shared_data("lobovsky2014_H300_sensor2_percentiles.csv")

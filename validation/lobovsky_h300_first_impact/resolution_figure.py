@@ -18,7 +18,7 @@ sys.path[:0] = [str(HERE), str(HERE.parent)]
 
 import riada  # noqa: E402
 from _common import plt, shared_data  # noqa: E402
-from check import BANDS, G, H, p_star  # noqa: E402
+from check import BANDS, onset_aligned, p_star  # noqa: E402
 
 
 def aligned(run: riada.io.RunResult):
@@ -27,8 +27,7 @@ def aligned(run: riada.io.RunResult):
     t = p["t"].to_numpy()
     tu = np.arange(0.0, t[-1], 1e-4)
     P = {name: p_star(p, t, tu, f"p_{name}") for name in BANDS}
-    Tu = tu * np.sqrt(G / H)
-    return Tu - Tu[np.argmax(P["S2"] > 0.1)] + 2.46, P
+    return onset_aligned(tu, P["S2"])[0], P
 
 
 def main(out: str, runs: list[str]) -> None:
