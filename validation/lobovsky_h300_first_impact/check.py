@@ -16,9 +16,12 @@ X_GATE = 0.60
 BANDS = {"S1": (2.56, 4.46), "S2": (1.82, 2.16), "S3": (1.36, 1.69), "S4": (0.82, 1.24)}
 
 
-def p_star(p, t, tu, column):
-    """A probe column as P* = p/(rho g H), resampled on tu and filtered by a 1 ms moving average."""
-    return smooth(tu, np.interp(tu, t, p[column]) / (RHO * G * H), 1e-3)
+def filtered(p):
+    """Every probe of probes.csv as P* = p/(rho g H), keyed by its name (S2, W2, ...), on a 0.1 ms
+    grid tu and filtered by a 1 ms moving average (the samples come every step, unevenly)."""
+    t = p["t"].to_numpy()
+    tu = np.arange(0.0, t[-1], 1e-4)
+    return tu, {c[2:]: smooth(tu, np.interp(tu, t, p[c]) / (RHO * G * H), 1e-3) for c in p.columns if c.startswith("p_")}
 
 
 def onset_aligned(tu, P2):
@@ -82,18 +85,14 @@ def test_front_against_fig12(run):
 
 def test_wall_pressures_against_table_2(run):
     case, r = run
-    p = r.probes
-    t = p["t"].to_numpy()
-    # 1 ms moving average on the (uneven, every-step) samples: resample at 0.1 ms first
-    tu = np.arange(0.0, t[-1], 1e-4)
-    filtered = {name: p_star(p, t, tu, f"p_{name}") for name in BANDS}
-    walls = {name: p_star(p, t, tu, f"p_W{name[1:]}")
-             for name in BANDS if f"p_W{name[1:]}" in p}
+    tu, P = filtered(r.probes)
+    sensors = {name: P[name] for name in BANDS}
+    walls = {name: P[f"W{name[1:]}"] for name in BANDS if f"W{name[1:]}" in P}
     if walls:
         print("wall patches (not tested): " + "; ".join(f"W{n[1:]} peak {w.max():.2f}" for n, w in walls.items()))
     out, fails = [], []
     for name, (lo, hi) in BANDS.items():
-        Ps = filtered[name]
+        Ps = sensors[name]
         peak = Ps.max()
         Tpk = tu[Ps.argmax()] * np.sqrt(G / H)
         out.append(f"{name} peak {peak:.2f} at T = {Tpk:.2f} (band {lo}-{hi})")
@@ -103,7 +102,7 @@ def test_wall_pressures_against_table_2(run):
     pl = plt()
     fig, axs = pl.subplots(4, 1, figsize=(8, 9), sharex=True)
     for ax, (name, (lo, hi)) in zip(axs, BANDS.items()):
-        ax.plot(tu * np.sqrt(G / H), filtered[name], lw=0.8, label=f"riada {name}: SPH interpolation, 1 ms moving average")
+        ax.plot(tu * np.sqrt(G / H), sensors[name], lw=0.8, label=f"riada {name}: SPH interpolation, 1 ms moving average")
         if name in walls:  # the wall patch at the same point, for comparison
             ax.plot(tu * np.sqrt(G / H), walls[name], lw=0.6, color="0.5", label=f"riada W{name[1:]}: wall patch")
         ax.axhspan(lo, hi, color="tab:red", alpha=0.15, label="Table 2 peak band (2.5-97.5 %)")
@@ -116,10 +115,8 @@ def test_wall_pressures_against_table_2(run):
 
 def test_sensor2_plateau(run):
     case, r = run
-    p = r.probes
-    t = p["t"].to_numpy()
-    tu = np.arange(0.0, t[-1], 1e-4)
-    P2 = p_star(p, t, tu, "p_S2")
+    tu, P = filtered(r.probes)
+    P2 = P["S2"]
     Ta, onset = onset_aligned(tu, P2)
     m = (Ta >= 3.5) & (Ta <= 4.5)
     plateau = P2[m].mean()
@@ -134,8 +131,8 @@ def test_sensor2_plateau(run):
     ax.fill_between(ref["T"], ref["p2_5"], ref["p97_5"], color="0.8", label="experiment 2.5-97.5 %")
     ax.plot(ref["T"], ref["median"], "k", lw=0.8, label="experiment median")
     ax.plot(Ta, P2, lw=0.8, label=f"riada dp = {case.physics.dp}, onset aligned")
-    if "p_W2" in p:
-        W2 = p_star(p, t, tu, "p_W2")
+    if "W2" in P:
+        W2 = P["W2"]
         print(f"sensor 2 as a wall patch (not tested): plateau {W2[m].mean():.3f}")
         ax.plot(Ta, W2, lw=0.6, color="0.5", label="riada, wall patch W2")
     ax.axvspan(3.5, 4.5, color="tab:green", alpha=0.1, label="plateau window")

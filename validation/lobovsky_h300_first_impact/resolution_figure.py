@@ -11,23 +11,12 @@ label defaults to its dp and cs_factor."""
 import sys
 from pathlib import Path
 
-import numpy as np
-
 HERE = Path(__file__).resolve().parent
 sys.path[:0] = [str(HERE), str(HERE.parent)]
 
 import riada  # noqa: E402
 from _common import plt, shared_data  # noqa: E402
-from check import BANDS, onset_aligned, p_star  # noqa: E402
-
-
-def aligned(run: riada.io.RunResult):
-    """Filtered P* of S1-S4 against T, shifted so that sensor 2's onset is the experiment's 2.46."""
-    p = run.probes
-    t = p["t"].to_numpy()
-    tu = np.arange(0.0, t[-1], 1e-4)
-    P = {name: p_star(p, t, tu, f"p_{name}") for name in BANDS}
-    return onset_aligned(tu, P["S2"])[0], P
+from check import BANDS, filtered, onset_aligned  # noqa: E402
 
 
 def main(out: str, runs: list[str]) -> None:
@@ -39,7 +28,8 @@ def main(out: str, runs: list[str]) -> None:
         path, _, label = arg.partition("=")
         r = riada.read_run(path)
         ph = r.case["physics"]
-        T, P = aligned(r)
+        tu, P = filtered(r.probes)
+        T = onset_aligned(tu, P["S2"])[0]
         for ax, name in zip(axs, BANDS):
             ax.plot(T, P[name], lw=0.7, label=label or f"dp {ph['dp']:g}, cs {ph['cs_factor']:g} max|v|")
     for ax, (name, (lo, hi)) in zip(axs, BANDS.items()):
