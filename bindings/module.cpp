@@ -4,6 +4,7 @@
 #include <nanobind/nanobind.h>
 #include <nanobind/ndarray.h>
 #include <nanobind/stl/optional.h>
+#include <nanobind/stl/pair.h>
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
 
@@ -120,6 +121,8 @@ void bind_solver(nb::module_& m, const char* name) {
       .def_prop_ro("steps", &S::steps)
       .def("set_steps", &S::set_steps, "n"_a)
       .def("_set_direct_gather", &S::set_direct_gather, "on"_a, "tests: use the direct pair walk instead of the CPU vector walk")
+      .def_prop_ro("_gather_passes", [](S& s) { auto g = s.gather_passes(); return std::make_pair(g[0], g[1]); },
+                   "tests: gather passes run so far by the (direct, vector) walk")
       .def_prop_ro("bytes_allocated", &S::bytes_allocated)
       .def_prop_ro("grid_shape", [](S& s) {
         std::vector<int> v(s.grid().n, s.grid().n + Dim);

@@ -282,6 +282,7 @@ physics::AlphaVorLopez2010 Solver<Dim, Kernel>::alpha_vor() const {
 template <int Dim, class Kernel>
 void Solver<Dim, Kernel>::run_gather(const interactions::FluidRates<Dim, Kernel>& f) const {
   const Index n = n_active_;
+  ++gather_passes_[direct_gather_ ? 0 : 1];
   if (direct_gather_) {  // the reference walk (tests)
     be::parallel_for_dynamic(n, [&](std::int64_t a) { f(static_cast<Index>(a)); });
     return;

@@ -51,7 +51,13 @@ def flowing(states, dim, **physics):
 def rates(sim, direct):
     s = sim._solver
     s._set_direct_gather(direct)
+    before = s._gather_passes
     s.evaluate_rates()
+    # the walk asked for is the one that ran (the two can agree bit for bit where the
+    # compiler leaves the vector loop scalar, e.g. 2D with extras on AVX2, so the
+    # sums themselves cannot tell them apart)
+    ran = [after - b for after, b in zip(s._gather_passes, before)]
+    assert ran[0 if direct else 1] >= 1 and ran[1 if direct else 0] == 0, ran
     out = {k: np.array(getattr(s, k)(), dtype=np.float64) for k in ("drdt", "dvdt", "drho")}
     if s.vorticity() is not None:
         out["vorticity"] = np.array(s.vorticity(), dtype=np.float64)
@@ -73,5 +79,3 @@ def test_vector_gather_equals_direct_walk(flowing_state, dim, case):
         assert scale > 0, k
         err = np.abs(vec[k] - ref[k]).max() / scale
         assert err < 2e-5, f"{k}: max difference {err:.2e} of its largest value"
-    # and the two are not the same code by accident: the sums come in another order
-    assert any(not np.array_equal(ref[k], vec[k]) for k in ref)

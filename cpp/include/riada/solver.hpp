@@ -4,6 +4,7 @@
 // no file I/O, no case parsing (DESIGN.md seams).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -162,6 +163,9 @@ class Solver {
   void set_steps(std::int64_t n) { steps_ = n; }
   // Use the direct pair walk instead of the CPU vector walk (tests compare the two).
   void set_direct_gather(bool on) { direct_gather_ = on; }
+  // Gather passes run so far by each walk {direct, vector}: tests check that the walk
+  // they asked for is the one that ran (the two may agree bit for bit on some CPUs).
+  std::array<std::int64_t, 2> gather_passes() const { return gather_passes_; }
 
  private:
   void sort_fluid();
@@ -188,6 +192,7 @@ class Solver {
   neighbors::CellGrid<Dim> grid_;
   Index n_ = 0, nb_ = 0, n_active_ = 0;
   bool direct_gather_ = false;
+  mutable std::array<std::int64_t, 2> gather_passes_ = {0, 0};
   double t_ = 0.0, dt_ = 0.0, cs_ = 0.0, max_v_ = 0.0, mass_ = 0.0;
   std::int64_t steps_ = 0, nonfinite_ = 0;
   Diagnostics diag_;

@@ -1,0 +1,71 @@
+"""The runs whose end states must not change when the engine is restructured
+(issue 18, "numbers unchanged"): each is a case file with overrides, run to t_end
+on the public API. `python tests/regression/reference_runs.py --write` stores their
+end states for the build target of the installed engine (riada._core.target), in
+tests/data/reference_states/<target>/; run it on a build of the commit the
+restructuring starts from, never on the restructured code."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import numpy as np
+
+import riada
+
+ROOT = Path(__file__).resolve().parents[2]
+DATA = ROOT / "tests" / "data" / "reference_states"
+
+# name -> (case file, overrides, t_end)
+RUNS = {
+    # the paper's full model in 3D: paper preset, alpha_vor, U_corr (energy kind)
+    "h30_dp0.02_paper_ucorr_1s": ("cases/lobovsky_h30_dp0.02_ucorr.toml", [], 1.0),
+    # the riada preset in 2D: Lennard-Jones walls, sigma clip
+    "dam_break_2d_2s": ("cases/dam_break_2d.toml", [], 2.0),
+    # dummy walls with delta-SPH and alpha_vor in 2D (the other wall model)
+    "dam_break_2d_dummy_1s": ("cases/dam_break_2d.toml",
+                              ["physics.boundary=dummy_adami2012", "physics.density_filter=delta_sph_molteni2009",
+                               "physics.viscosity=alpha_vor"], 1.0),
+}
+
+FIELDS = ("position", "velocity", "density", "vorticity", "crossed_ever")
+
+
+def run(name: str, threads: int = 2) -> dict:
+    case_file, overrides, t_end = RUNS[name]
+    case = riada.load_case(ROOT / case_file, [*overrides, f"run.t_end={t_end}"])
+    sim = riada.Simulation.from_case(case, threads=threads)
+    sim.advance(t_end)
+    state = sim.get_state()
+    out = {k: np.asarray(state[k]) for k in FIELDS if k in state}
+    out["t"] = np.float64(state["t"])
+    out["steps"] = np.int64(state["steps"])
+    out["e_injected"] = np.float64(state["e_injected"])
+    return out
+
+
+def path(name: str, target: str | None = None) -> Path:
+    return DATA / (target or riada._core.target) / f"{name}.npz"
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--write", action="store_true", help="store the end states for this build target")
+    ap.add_argument("--threads", type=int, default=2)
+    args = ap.parse_args()
+    for name in RUNS:
+        s = run(name, args.threads)
+        print(f"{name}: t = {float(s['t']):.6f} s, {int(s['steps'])} steps, target {riada._core.target}")
+        if args.write:
+            p = path(name)
+            p.parent.mkdir(parents=True, exist_ok=True)
+            np.savez_compressed(p, **s)
+            (p.parent / "build.json").write_text(json.dumps(
+                {"target": riada._core.target, "simd": riada._core.simd, "compiler": riada._core.compiler,
+                 "real": riada._core.real_dtype}, indent=1) + "\n")
+
+
+if __name__ == "__main__":
+    main()
