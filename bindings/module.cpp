@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "riada/backend/openmp.hpp"
+#include "riada/backend/serial.hpp"
 #include "riada/integrators/time_step.hpp"
 #include "riada/neighbors/cell_grid.hpp"
 #include "riada/particles/fields.hpp"
@@ -86,9 +87,9 @@ nb::dict diagnostics_dict(const riada::Diagnostics& d) {
   return r;
 }
 
-template <int Dim, class Kernel>
+template <int Dim, class Kernel, class Backend>
 void bind_solver(nb::module_& m, const char* name) {
-  using S = riada::Solver<Dim, Kernel>;
+  using S = riada::Solver<Dim, Kernel, Backend>;
   auto view2 = [](S& s, Real* p) {
     return Array2<Real>(p, {static_cast<size_t>(Dim), static_cast<size_t>(s.n_fluid())}, nb::find(&s));
   };
@@ -160,6 +161,7 @@ void bind_solver(nb::module_& m, const char* name) {
           },
           "pos"_a, "normal"_a)
       .def_prop_ro("n_dummy", &S::n_dummy)
+      .def_prop_ro("boundary", &S::boundary)
       .def("dummy_pos", [](S& s) {
         return Array2<const Real>(s.dummy_pos(), {static_cast<size_t>(Dim), static_cast<size_t>(s.n_dummy())},
                                   nb::find(&s));
@@ -232,7 +234,7 @@ nb::ndarray<nb::numpy, Index> neighbor_pairs(InReal2 pos_in, std::vector<double>
     id[i] = i;
     key[i] = g.key(riada::particles::load<Dim>(pos_in.data(), n, i));
   }
-  riada::backend::counting_sort(key.data(), n, g.ncells + 1, start.data(), perm.data(), slot.data(), id.data());
+  riada::backend::Serial::counting_sort(key.data(), n, g.ncells + 1, start.data(), perm.data(), slot.data(), id.data());
   std::vector<Real> pos(static_cast<size_t>(n) * Dim);
   for (int d = 0; d < Dim; ++d)
     for (Index i = 0; i < n; ++i) pos[d * n + i] = pos_in.data()[d * n + perm[i]];
@@ -290,6 +292,9 @@ NB_MODULE(_core, m) {
   nb::enum_<riada::Viscosity>(m, "Viscosity")
       .value("constant", riada::Viscosity::constant)
       .value("alpha_vor", riada::Viscosity::alpha_vor);
+  nb::enum_<riada::Boundary>(m, "Boundary")
+      .value("lennard_jones", riada::Boundary::lennard_jones)
+      .value("dummy_adami2012", riada::Boundary::dummy_adami2012);
   nb::enum_<riada::CorrectionKind>(m, "CorrectionKind")
       .value("none", riada::CorrectionKind::none)
       .value("paper", riada::CorrectionKind::paper)
@@ -312,6 +317,7 @@ NB_MODULE(_core, m) {
       .def_rw("beta", &P::beta)
       .def_rw("eta2_factor", &P::eta2_factor)
       .def_rw("xsph_eps", &P::xsph_eps)
+      .def_rw("boundary", &P::boundary)
       .def_rw("lj_D", &P::lj_D)
       .def_rw("lj_r0", &P::lj_r0)
       .def_rw("lj_p1", &P::lj_p1)
@@ -364,8 +370,14 @@ NB_MODULE(_core, m) {
             for (int i = 0; i < 3; ++i) p.domain_hi[i] = v[i];
           });
 
-#define RIADA_BIND(DIM, KERNEL, NAME) bind_solver<DIM, KERNEL>(m, "Solver" #NAME);
+  // one submodule per backend, the same Solver classes in each (backend/concept.hpp)
+  nb::module_ omp = m.def_submodule("openmp", "the OpenMP CPU backend");
+  nb::module_ ser = m.def_submodule("serial", "the serial CPU backend (one thread; the same bits as openmp)");
+#define RIADA_BIND(DIM, KERNEL, NAME)                                        \
+  bind_solver<DIM, KERNEL, riada::backend::OpenMP>(omp, "Solver" #NAME); \
+  bind_solver<DIM, KERNEL, riada::backend::Serial>(ser, "Solver" #NAME);
   RIADA_FOR_EACH_VARIANT(RIADA_BIND)
+  m.attr("backends") = std::vector<std::string>{riada::backend::OpenMP::name, riada::backend::Serial::name};
 
   nb::module_ t = m.def_submodule("testing", "the engine's formulas exposed for the test suite");
   t.def("kernel_w", [](const std::string& k, int dim, InD1 r, double h) { return kernel_dispatch(k, dim, r, h, false); },

@@ -192,6 +192,7 @@ class PhysicsParams(BaseModel):
         p.gravity = list(self.gravity) + [0.0] * (3 - dim)
         p.lj_D, p.lj_r0, p.lj_p1, p.lj_p2 = self.lj_D, self.resolved_lj_r0, self.lj_p1, self.lj_p2
         p.dummy_p_min = self.dummy_p_min
+        p.boundary = getattr(_core.Boundary, self.boundary)
         p.density_filter = getattr(_core.DensityFilter, self.density_filter)
         p.sigma_k, p.delta = self.sigma_k, self.delta
         p.C_cv, p.C_f, p.dt_min, p.cell_factor = self.C_cv, self.C_f, self.dt_min, self.cell_factor

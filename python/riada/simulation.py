@@ -10,6 +10,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, fields as dc_fields
 
+import os
+
 import numpy as np
 
 from . import _core
@@ -89,10 +91,13 @@ class Simulation:
     fluid_rho : (n,) initial densities (default rho0)
     domain : (lo, hi) of the box particles must stay in (default: `default_domain`)
     threads : OpenMP threads for this simulation's calls (default: all processors)
+    backend : the engine's backend, one of `riada._core.backends` ("openmp", or "serial":
+        one thread, the same bits); default: $RIADA_BACKEND, else "openmp"
     """
 
     def __init__(self, fluid_pos, wall_pos, wall_normal, params: PhysicsParams, fluid_vel=None, fluid_rho=None,
-                 domain=None, threads: int | None = None, dummy_pos=None, dummy_normal=None):
+                 domain=None, threads: int | None = None, dummy_pos=None, dummy_normal=None,
+                 backend: str | None = None):
         fluid_pos = np.asarray(fluid_pos, dtype=float)
         if fluid_pos.ndim != 2 or fluid_pos.shape[1] not in (2, 3):
             raise ValueError(f"fluid_pos: expected shape (n, 2) or (n, 3), got {fluid_pos.shape}")
@@ -128,7 +133,11 @@ class Simulation:
         self.params = params
         self.dim = dim
         self.domain = (lo, hi)
-        cls = getattr(_core, f"Solver{dim}D_{params.kernel}")
+        backend = backend or os.environ.get("RIADA_BACKEND") or "openmp"
+        if backend not in _core.backends:
+            raise ValueError(f"backend {backend!r} is not in this build (it has {', '.join(_core.backends)})")
+        self.backend = backend
+        cls = getattr(getattr(_core, backend), f"Solver{dim}D_{params.kernel}")
         self._solver = cls(
             params.to_core(dim, lo, hi),
             _soa(fluid_pos, dim, n, "fluid_pos"),

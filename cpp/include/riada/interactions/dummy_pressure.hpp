@@ -18,7 +18,7 @@
 
 namespace riada::interactions {
 
-template <int Dim, class Kernel>
+template <int Dim, class Kernel, class Walk = neighbors::DirectWalk>
 struct DummyPressure {
   Kernel kernel;
   physics::TaitEOS eos;
@@ -38,9 +38,9 @@ struct DummyPressure {
     Real S = Real(0), num = Real(0);
     int c[Dim] = {};
     if (grid.coords(rw, c)) {
-      // the fluid within 2h, through the distance-filtered walk of neighbors/wall_walk.hpp
+      // the fluid within 2h, through the backend's walk of neighbors/wall_walk.hpp
       const particles::BoundaryView<Dim> near{fluid.pos, nullptr, fluid.n};
-      neighbors::for_each_wall_within(grid, cell_start, near, rw, c, supp2, [&](Index f, const Vec<Dim>& rwf, Real r2) {
+      neighbors::for_each_wall_within<Walk>(grid, cell_start, near, rw, c, supp2, [&](Index f, const Vec<Dim>& rwf, Real r2) {
         const Real W = kernel.w(sqrt(r2));
         const Real rho_f = fluid.rho[f];
         num += (eos.pressure(rho_f) + rho_f * dot(gravity, rwf)) * W;

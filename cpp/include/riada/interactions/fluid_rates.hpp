@@ -19,18 +19,15 @@
 // The pair formula is written once (`pair`). Two traversals use it:
 //  * operator()(a): the direct walk, one pair at a time (device code, and the
 //    reference the CPU path is tested against);
-//  * eval<Feat>(a): the CPU walk (docs/theory/performance.md). The candidates of each
-//    cell run are filtered by distance in a vector loop into a short list of hits,
-//    and the pair formula is then evaluated over the hits in a `#pragma omp simd`
-//    loop: branch-free, gathered loads, lane-wise partial sums. Feat fixes at compile
-//    time which optional terms are on, so that the vector loop carries none it does
-//    not need.
+//  * the CPU vector walk of backend/cpu/gather.hpp (docs/theory/performance.md), which
+//    calls the same `pair`, `dummy_pair` and `finish` in another order.
+// Walk: how a run of fixed particles is scanned (neighbors/wall_walk.hpp), the backend's.
 #pragma once
 
 #include <cstddef>
 
-#include "riada/backend/hit_filter.hpp"
 #include "riada/config.hpp"
+#include "riada/interactions/wall_side.hpp"
 #include "riada/neighbors/cell_grid.hpp"
 #include "riada/neighbors/wall_walk.hpp"
 #include "riada/particles/fields.hpp"
@@ -73,8 +70,9 @@ struct PairSums {
   }
 };
 
-template <int Dim, class Kernel>
+template <int Dim, class Kernel, class Walk = neighbors::DirectWalk>
 struct FluidRates {
+  static constexpr int dim = Dim;
   Kernel kernel;
   physics::Monaghan1994 visc;
   physics::XSPH xsph;
@@ -231,96 +229,6 @@ struct FluidRates {
     finish(A, c, s);
   }
 
-#if !defined(__CUDACC__)
-  static constexpr int kChunk = 64;   // candidates filtered per vector loop
-  static constexpr int kHits = 256;   // hits evaluated per vector loop
-
-  // CPU walk: the same sums as operator(), in another order (lane-wise partial sums).
-  template <class Feat>
-  void eval(Index a) const {
-    const Self A = self(a);
-    const Feat feat{};
-    const Real supp2 = kernel.support() * kernel.support();
-    int c[Dim] = {};
-    grid.coords(A.r, c);
-    PairSums s;
-    Index hit[kHits + 16];  // + 16: the filter stores whole vectors
-    int nh = 0;
-    const Index n = fluid.n;
-    neighbors::for_each_neighbor_run(grid, cell_start, c, [&](Index b0, Index b1) {
-      for (Index s0 = b0; s0 < b1; s0 += kChunk) {
-        const int len = static_cast<int>(b1 - s0 < Index(kChunk) ? b1 - s0 : Index(kChunk));
-        if (nh + len > kHits) {
-          add_hits(A, hit, nh, feat, s);
-          nh = 0;
-        }
-        nh = backend::filter_hits<Dim>(fluid.pos, n, s0, len, A.r.c, supp2, a, hit, nh);
-      }
-    });
-    add_hits(A, hit, nh, feat, s);
-    if (dummy.n > 0) {  // dummy walls: the same filter over their cells, then a vector loop
-      nh = 0;
-      neighbors::for_each_neighbor_run(grid, dummy_cell_start, c, [&](Index b0, Index b1) {
-        for (Index s0 = b0; s0 < b1; s0 += kChunk) {
-          const int len = static_cast<int>(b1 - s0 < Index(kChunk) ? b1 - s0 : Index(kChunk));
-          if (nh + len > kHits) {
-            add_dummy_hits(A, hit, nh, s);
-            nh = 0;
-          }
-          nh = backend::filter_hits<Dim>(dummy.pos, dummy.n, s0, len, A.r.c, supp2, ~Index(0), hit, nh);
-        }
-      });
-      add_dummy_hits(A, hit, nh, s);
-    }
-    finish(A, c, s);
-  }
-
-  void add_dummy_hits(const Self& A, const Index* hit, int nh, PairSums& s) const {
-    Real cont = 0, diff = 0, a0 = 0, a1 = 0, a2 = 0, D0 = 0, D1 = 0, D2 = 0;
-    const FluidRates f = *this;  // local copies, as in add_hits
-    const Self Al = A;
-#pragma omp simd reduction(+ : cont, diff, a0, a1, a2, D0, D1, D2)
-    for (int k = 0; k < nh; ++k) {
-      Real c = 0, df = 0, acc[3] = {}, D[3] = {};
-      f.dummy_pair(Al, hit[k], c, df, acc, D);
-      cont += c, diff += df, a0 += acc[0], a1 += acc[1], a2 += acc[2], D0 += D[0], D1 += D[1], D2 += D[2];
-    }
-    s.cont += cont;
-    s.diff += diff;
-    s.acc[0] += a0, s.acc[1] += a1, s.acc[2] += a2;
-    s.D[0] += D0, s.D[1] += D1, s.D[2] += D2;
-  }
-
-  template <class Feat>
-  void add_hits(const Self& A, const Index* hit, int nh, const Feat& feat, PairSums& s) const {
-    Real cont = 0, diff = 0, xs_S = 0, divr = 0;
-    Real a0 = 0, a1 = 0, a2 = 0, x0 = 0, x1 = 0, x2 = 0, D0 = 0, D1 = 0, D2 = 0;
-    Real g0 = 0, g1 = 0, g2 = 0, c0 = 0, c1 = 0, c2 = 0;
-    // Local copies: the vector loop keeps its lane sums in memory, and reads through
-    // `this` or `A` could alias them, which stops GCC from vectorizing at all.
-    const FluidRates f = *this;
-    const Self Al = A;
-    const Cols C = f.cols();
-#pragma omp simd reduction(+ : cont, diff, xs_S, divr, a0, a1, a2, x0, x1, x2, D0, D1, D2, g0, g1, g2, c0, c1, c2)
-    for (int k = 0; k < nh; ++k) {
-      const PairSums t = f.pair(Al, C, static_cast<int>(hit[k]), feat);
-      cont += t.cont, diff += t.diff, xs_S += t.xs_S, divr += t.divr;
-      a0 += t.acc[0], a1 += t.acc[1], a2 += t.acc[2];
-      x0 += t.xs[0], x1 += t.xs[1], x2 += t.xs[2];
-      D0 += t.D[0], D1 += t.D[1], D2 += t.D[2];
-      g0 += t.gradc[0], g1 += t.gradc[1], g2 += t.gradc[2];
-      c0 += t.curl[0], c1 += t.curl[1], c2 += t.curl[2];
-    }
-    PairSums p;
-    p.cont = cont, p.diff = diff, p.xs_S = xs_S, p.divr = divr;
-    p.acc[0] = a0, p.acc[1] = a1, p.acc[2] = a2;
-    p.xs[0] = x0, p.xs[1] = x1, p.xs[2] = x2;
-    p.D[0] = D0, p.D[1] = D1, p.D[2] = D2;
-    p.gradc[0] = g0, p.gradc[1] = g1, p.gradc[2] = g2;
-    p.curl[0] = c0, p.curl[1] = c1, p.curl[2] = c2;
-    s += p;
-  }
-#endif
 
   // The walls of a's cell (Lennard-Jones, the spring frequency, the behind-wall
   // check) and the outputs of particle a.
@@ -334,7 +242,7 @@ struct FluidRates {
     Real wall_k = Real(0);
     // the behind-wall check looks for the nearest wall within 2h; forces need only r0
     const Real reach2 = behind && supp2 > wall_reach2 ? supp2 : wall_reach2;
-    neighbors::for_each_wall_within(grid, wall_cell_start, wall, A.r, c, reach2,
+    neighbors::for_each_wall_within<Walk>(grid, wall_cell_start, wall, A.r, c, reach2,
                                     [&](Index b, const Vec<Dim>& rab, Real r2) {
                                       acc += rab * lj.factor(r2);
                                       wall_k += lj.stiffness(r2);
@@ -343,7 +251,7 @@ struct FluidRates {
                                         nearest = b;
                                       }
                                     });
-    if (behind) behind[a] = (nearest < wall.n && dot(A.r - wall.r(nearest), wall.nrm(nearest)) < Real(0)) ? 1 : 0;
+    if (behind) behind[a] = behind_wall<Dim>(A.r, wall, nearest) ? 1 : 0;
 
     acc += gravity;
     if (damping > Real(0)) acc -= A.v * damping;

@@ -42,7 +42,7 @@ RIADA_HD void add_load(WallLoadSums<Dim>& s, const Vec<Dim>& n_b, const Vec<Dim>
   s.f[bin] += (bin & 1) ? k * double(rab[d]) : -k * double(rab[d]);
 }
 
-template <int Dim>
+template <int Dim, class Walk = neighbors::DirectWalk>
 struct WallLoads {
   physics::LennardJones lj;
   neighbors::CellGrid<Dim> grid;
@@ -56,7 +56,7 @@ struct WallLoads {
     const Vec<Dim> ra = fluid.r(a);
     int c[Dim] = {};
     grid.coords(ra, c);
-    neighbors::for_each_wall_within(grid, wall_cell_start, wall, ra, c, lj.r02,
+    neighbors::for_each_wall_within<Walk>(grid, wall_cell_start, wall, ra, c, lj.r02,
                                     [&](Index b, const Vec<Dim>& rab, Real r2) {
                                       const Real k = lj.factor(r2);
                                       if (k == Real(0)) return;
@@ -70,7 +70,7 @@ struct WallLoads {
 // of the pair force the fluid particle a feels from each dummy w within 2h, reversed,
 //   F_w = m^2 (P_a + P_w) F(r_aw) r_aw   (grad_a W_aw = F r_aw, P = p / rho^2),
 // binned by the dummy's normal. At rest the floor's load is again the fluid's weight.
-template <int Dim, class Kernel>
+template <int Dim, class Kernel, class Walk = neighbors::DirectWalk>
 struct DummyWallLoads {
   Kernel kernel;
   neighbors::CellGrid<Dim> grid;
@@ -88,7 +88,7 @@ struct DummyWallLoads {
     grid.coords(ra, c);
     const Real supp2 = kernel.support() * kernel.support();
     const Real P_a = fluid.prho2[a];
-    neighbors::for_each_wall_within(grid, dummy_cell_start, dummy, ra, c, supp2,
+    neighbors::for_each_wall_within<Walk>(grid, dummy_cell_start, dummy, ra, c, supp2,
                                     [&](Index w, const Vec<Dim>& rab, Real r2) {
                                       const Real rho_w = dummy_rho[w];
                                       const double kf = double(mass) * double(mass * kernel.f(sqrt(r2)) *

@@ -1,4 +1,4 @@
-// CPU distance filter of the gather pass: from a contiguous run [b0, b0 + len) of
+// CPU distance filter of the gather pass (host code only: backend/cpu/): from a contiguous run [b0, b0 + len) of
 // sorted particles, append to hit[] the indices b != a with |r_a - r_b|^2 < supp2.
 // The run's coordinates are read as contiguous vectors. With AVX-512 (a build with
 // -march=native on a CPU that has it) the passing indices are packed by
@@ -17,7 +17,7 @@
 #define RIADA_HIT_FILTER_AVX512 1
 #endif
 
-namespace riada::backend {
+namespace riada::backend::cpu {
 
 constexpr int kFilterChunk = 64;  // candidates per distance loop (generic path)
 
@@ -70,4 +70,4 @@ inline int filter_hits(const Real* pos, std::size_t n, Index b0, int len, const 
 #endif
 }
 
-}  // namespace riada::backend
+}  // namespace riada::backend::cpu

@@ -1,0 +1,101 @@
+// The fixed particles of the boundary model (SPEC §1 "Walls"; docs/theory/walls.md),
+// sorted by cell once (neighbors/wall_walk.hpp):
+//  * wall particles on the wall faces: the Lennard-Jones repulsion of paper eq. 6, the
+//    wall-side check and the wall loads (with dummy walls, a backstop);
+//  * with Boundary::dummy_adami2012, dummy particles filling the solid behind the faces
+//    on the fluid lattice, with the pressure p_w and density rho_w the fluid
+//    extrapolates to them each stage (interactions/dummy_pressure.hpp).
+#pragma once
+
+#include <cstdint>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "riada/config.hpp"
+#include "riada/neighbors/cell_grid.hpp"
+#include "riada/particles/fields.hpp"
+#include "riada/solver/fluid_store.hpp"
+
+namespace riada::solver {
+
+// Fixed particles sorted by cell: pos and normal (Dim blocks of n) are permuted in
+// place; cell_start gets the cell runs and nrm the quantized normals. Throws if one
+// lies outside the domain box (`what` names them).
+template <int Dim, class B, class RealBuf, class IndexBuf, class NrmBuf>
+void sort_fixed(const neighbors::CellGrid<Dim>& grid, const char* what, RealBuf& pos, RealBuf& normal,
+                IndexBuf& cell_start, NrmBuf& nrm) {
+  const Index n = static_cast<Index>(pos.size() / Dim);
+  std::vector<Index> key(n), perm(n), slot(n);
+  for (Index i = 0; i < n; ++i) {
+    const Vec<Dim> r = particles::load<Dim>(pos.data(), n, i);
+    key[i] = grid.key(r);
+    if (key[i] == grid.ncells) {
+      std::ostringstream s;
+      s << what << " particle " << i << " at (";
+      for (int d = 0; d < Dim; ++d) s << (d ? ", " : "") << r[d];
+      s << ") lies outside the domain box";
+      throw std::invalid_argument(s.str());
+    }
+  }
+  cell_start.assign(static_cast<std::size_t>(grid.ncells) + 2, 0);
+  if (n > 0) {
+    std::vector<Index> id(n);
+    for (Index i = 0; i < n; ++i) id[i] = i;
+    B::counting_sort(key.data(), n, grid.ncells + 1, cell_start.data(), perm.data(), slot.data(), id.data());
+    std::vector<Real> tmp(n);
+    permute<B>(pos, perm.data(), n, tmp.data());
+    permute<B>(normal, perm.data(), n, tmp.data());
+  }
+  nrm.resize(normal.size());
+  for (std::size_t k = 0; k < normal.size(); ++k) nrm[k] = particles::quantize_normal(normal[k]);
+}
+
+template <int Dim, class B>
+struct BoundaryStore {
+  template <class T>
+  using Buf = typename B::template Buffer<T>;
+
+  // wall particles, sorted by cell once
+  Index nb = 0;
+  Buf<Real> wpos;
+  Buf<std::int8_t> wnrm;  // particles::quantize_normal, SoA
+  Buf<Index> wcell_start;
+  // dummy particles, sorted by cell once; p_w and rho_w per stage
+  Index nd = 0;
+  Buf<Real> dpos, dp_w, drho_w;
+  Buf<std::int8_t> dnrm;
+  Buf<Index> dcell_start;
+
+  void set_walls(const neighbors::CellGrid<Dim>& grid, Buf<Real> pos, Buf<Real> normal) {
+    sort_fixed<Dim, B>(grid, "wall", pos, normal, wcell_start, wnrm);
+    nb = static_cast<Index>(pos.size() / Dim);
+    wpos = std::move(pos);
+  }
+  void set_dummies(const neighbors::CellGrid<Dim>& grid, Buf<Real> pos, Buf<Real> normal, double rho0) {
+    sort_fixed<Dim, B>(grid, "dummy wall", pos, normal, dcell_start, dnrm);
+    nd = static_cast<Index>(pos.size() / Dim);
+    dpos = std::move(pos);
+    dp_w.assign(nd, Real(0));
+    drho_w.assign(nd, Real(rho0));
+  }
+
+  particles::BoundaryView<Dim> walls() const { return {wpos.data(), wnrm.data(), nb}; }
+  particles::BoundaryView<Dim> dummies() const { return {dpos.data(), dnrm.data(), nd}; }
+
+  // unit normals as the engine uses them (decoded from bytes)
+  std::vector<Real> wall_normal() const {
+    const particles::BoundaryView<Dim> wall = walls();
+    std::vector<Real> out(wnrm.size());
+    for (Index i = 0; i < nb; ++i) particles::store<Dim>(out.data(), nb, i, wall.nrm(i));
+    return out;
+  }
+
+  std::size_t bytes() const {
+    auto b = [](const auto& v) { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
+    return b(wpos) + b(wnrm) + b(wcell_start) + b(dpos) + b(dp_w) + b(drho_w) + b(dnrm) + b(dcell_start);
+  }
+};
+
+}  // namespace riada::solver

@@ -1,0 +1,110 @@
+// Diagnostics of the current state (the one a run writes): energies, density
+// statistics, wall crossings, vorticity, U_corr's injected energy and the loads of
+// the fluid on the walls. They are measured from the state and light passes over it
+// (the wall-side check, the wall loads), never from a fresh gather of all pairs; the
+// solver caches them until the state changes.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "riada/config.hpp"
+#include "riada/interactions/wall_loads.hpp"
+#include "riada/solver/fluid_store.hpp"
+#include "riada/solver/params.hpp"
+
+namespace riada::solver {
+
+struct Sums {
+  double a = 0.0, b = 0.0;
+};
+
+// the scalars of the time stepping
+struct Clock {
+  double t = 0.0, dt = 0.0, cs = 0.0, max_v = 0.0, mass = 0.0;
+  double delta_e = 0.0;  // U_corr: kinetic energy injected since t = 0 (J)
+  std::int64_t steps = 0;
+};
+
+// The wall-side check of every active particle (interactions/wall_side.hpp): behind[]
+// by sorted index, and the ids that ever crossed. Inactive particles: never behind.
+template <int Dim, class B, class WallSide>
+void check_wall_side(const WallSide& ws, FluidStore<Dim, B>& fl) {
+  std::uint8_t* behind = fl.behind.data();
+  std::uint8_t* ever = fl.crossed_ever.data();
+  const Index* id = fl.id.data();
+  const Index na = fl.n_active;
+  B::parallel_for(fl.n, [=](std::int64_t i) {
+    behind[i] = i < na ? ws(static_cast<Index>(i)) : 0;
+    if (behind[i]) ever[id[i]] = 1;  // ids are distinct: one writer each
+  });
+}
+
+// ctx: solver/context.hpp of the current state with its stage fields (p/rho^2, p_w)
+template <int Dim, class B, class Ctx>
+void measure(Diagnostics& d, const Ctx& ctx, FluidStore<Dim, B>& fl, Index n_boundary, bool dummy_walls,
+             const Clock& clk, const double* gravity) {
+  check_wall_side(ctx.wall_side(), fl);
+  const Real *pos = fl.pos.data(), *vel = fl.vel.data(), *rho = fl.rho.data();
+  const Index n = fl.n, na = fl.n_active;
+  const double m = clk.mass;
+  const double g[3] = {gravity[0], gravity[1], gravity[2]};
+  const Sums e = B::reduce(
+      na, Sums{},
+      [=](std::int64_t i) {
+        double v2 = 0.0, gr = 0.0;
+        for (int k = 0; k < Dim; ++k) {
+          v2 += double(vel[k * n + i]) * vel[k * n + i];
+          gr += g[k] * pos[k * n + i];
+        }
+        return Sums{0.5 * m * v2, -m * gr};
+      },
+      [](Sums a, Sums b) { return Sums{a.a + b.a, a.b + b.b}; });
+  const Sums r = B::reduce(
+      na, Sums{}, [=](std::int64_t i) { return Sums{double(rho[i]), double(rho[i]) * rho[i]}; },
+      [](Sums a, Sums b) { return Sums{a.a + b.a, a.b + b.b}; });
+  d.t = clk.t;
+  d.dt = clk.dt;
+  d.cs = clk.cs;
+  d.steps = clk.steps;
+  d.e_kin = e.a;
+  d.e_pot = e.b;
+  d.max_v = clk.max_v;
+  d.n_fluid = n;
+  d.n_boundary = n_boundary;
+  d.n_out = n - na;
+  const double nact = na > 0 ? double(na) : 1.0;
+  d.rho_mean = r.a / nact;
+  d.rho_std = std::sqrt(std::max(0.0, r.b / nact - d.rho_mean * d.rho_mean));
+  const std::uint8_t *behind = fl.behind.data(), *ever = fl.crossed_ever.data();
+  d.n_behind_wall = B::reduce(
+      na, Index(0), [=](std::int64_t i) { return Index(behind[i]); }, [](Index x, Index y) { return x + y; });
+  d.n_crossed_ever = B::reduce(
+      n, Index(0), [=](std::int64_t i) { return Index(ever[i]); }, [](Index x, Index y) { return x + y; });
+  d.e_injected = clk.delta_e;
+  d.vort_mean = d.vort_max = 0.0;
+  if (!fl.vort.empty()) {
+    const Real* w = fl.vort.data();
+    const Sums v = B::reduce(
+        na, Sums{}, [=](std::int64_t i) { return Sums{double(w[i]), double(w[i])}; },
+        [](Sums a, Sums b) { return Sums{a.a + b.a, a.b > b.b ? a.b : b.b}; });
+    d.vort_mean = v.a / nact;
+    d.vort_max = v.b;
+  }
+  using Loads = interactions::WallLoadSums<Dim>;
+  const auto wl = ctx.wall_loads();
+  const Loads loads = B::reduce(
+      na, Loads{}, [=](std::int64_t a) { return wl(static_cast<Index>(a)); },
+      [](const Loads& x, const Loads& y) { return x + y; });
+  for (int k = 0; k < 6; ++k) d.wall_load[k] = k < 2 * Dim ? loads.f[k] : 0.0;
+  if (dummy_walls) {
+    const auto dl = ctx.dummy_wall_loads();
+    const Loads dload = B::reduce(
+        na, Loads{}, [=](std::int64_t a) { return dl(static_cast<Index>(a)); },
+        [](const Loads& x, const Loads& y) { return x + y; });
+    for (int k = 0; k < 2 * Dim; ++k) d.wall_load[k] += dload.f[k];
+  }
+}
+
+}  // namespace riada::solver

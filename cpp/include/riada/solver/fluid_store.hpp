@@ -1,0 +1,127 @@
+// The fluid particles' buffers and their sort by cell (SPEC §1 "Neighbour search"):
+// the current stage u, the base u^n of the step, the rates L(u) and the per-stage
+// fields, all SoA (component d of particle i at d*n + i) and kept in cell order.
+// Memory lives in the backend's buffers; everything else sees views.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "riada/config.hpp"
+#include "riada/neighbors/cell_grid.hpp"
+#include "riada/particles/fields.hpp"
+
+namespace riada::solver {
+
+// Reorder the blocks of n values of a field by perm, one block at a time through
+// `tmp` (n entries). The buffers keep their size: no scratch of the largest field is
+// swapped in, which used to leave scalar fields with 3n of capacity.
+template <class B, class Buf, class T>
+void permute(Buf& field, const Index* perm, Index n, T* tmp) {
+  if (field.empty()) return;
+  const std::size_t blocks = field.size() / n;
+  for (std::size_t d = 0; d < blocks; ++d) {
+    T* f = field.data() + d * n;
+    B::gather(f, perm, n, tmp);
+    B::parallel_for(n, [=](std::int64_t i) { f[i] = tmp[i]; });
+  }
+}
+
+template <int Dim, class B>
+struct FluidStore {
+  template <class T>
+  using Buf = typename B::template Buffer<T>;
+
+  Index n = 0, n_active = 0;  // active: inside the box, sorted first
+  Buf<Real> pos, vel, rho, pos0, vel0, rho0;               // stage u and base u^n
+  Buf<Real> drdt, dvdt, drho, dudt, prho2, omega2, gradc;  // rates, p/rho^2, dt and shifting terms
+  Buf<Real> vort, alpha;  // alpha_vor: vorticity (state, lagged) and this stage's alpha
+  Buf<Index> id, key, perm, slot, cell_start;
+  Buf<std::uint8_t> behind;        // by sorted index, set by the wall-side check
+  Buf<std::uint8_t> crossed_ever;  // by particle id
+
+  // rho may be empty (rho0 everywhere)
+  void init(Buf<Real> p, Buf<Real> v, Buf<Real> r, double rho_0, Index ncells) {
+    n = static_cast<Index>(p.size() / Dim);
+    pos = std::move(p);
+    vel = std::move(v);
+    rho = r.empty() ? Buf<Real>(n, static_cast<Real>(rho_0)) : std::move(r);
+    id.resize(n);
+    for (Index i = 0; i < n; ++i) id[i] = i;
+    pos0.resize(pos.size());
+    vel0.resize(vel.size());
+    rho0.resize(n);
+    drdt.resize(pos.size());
+    dvdt.resize(vel.size());
+    drho.resize(n);
+    prho2.resize(n);
+    omega2.resize(n);
+    key.resize(n);
+    perm.resize(n);
+    slot.resize(n);
+    cell_start.resize(static_cast<std::size_t>(ncells) + 2);
+    behind.assign(n, 0);
+    crossed_ever.assign(n, 0);
+  }
+
+  // allocated when a model first needs them; vorticity starts at 0 (a fluid at rest)
+  void ensure(bool want_dudt, bool want_alpha_vor, bool want_shift) {
+    if (want_dudt && dudt.empty()) dudt.assign(n, Real(0));
+    if (want_alpha_vor && vort.empty()) {
+      vort.assign(n, Real(0));
+      alpha.assign(n, Real(0));
+    }
+    if (want_shift && gradc.empty()) gradc.resize(pos.size());
+  }
+
+  void sort(const neighbors::CellGrid<Dim>& grid) {
+    const neighbors::CellGrid<Dim> g = grid;
+    const Real* p = pos.data();
+    const Index m = n;
+    Index* k = key.data();
+    B::parallel_for(m, [=](std::int64_t i) { k[i] = g.key(particles::load<Dim>(p, m, static_cast<Index>(i))); });
+    B::counting_sort(key.data(), n, grid.ncells + 1, cell_start.data(), perm.data(), slot.data(), id.data());
+    // scratch: drdt (the rates are dead at a sort: consumed by the stage update, or
+    // recomputed by the next gather) and slot (dead once the sort is done)
+    Real* tmp = drdt.data();
+    const Index* pm = perm.data();
+    permute<B>(pos, pm, n, tmp);
+    permute<B>(vel, pm, n, tmp);
+    permute<B>(rho, pm, n, tmp);
+    permute<B>(pos0, pm, n, tmp);
+    permute<B>(vel0, pm, n, tmp);
+    permute<B>(rho0, pm, n, tmp);
+    permute<B>(id, pm, n, slot.data());
+    permute<B>(vort, pm, n, tmp);
+    n_active = cell_start[grid.ncells];
+  }
+
+  void save_base() {
+    B::copy(pos.data(), static_cast<std::int64_t>(pos.size()), pos0.data());
+    B::copy(vel.data(), static_cast<std::int64_t>(vel.size()), vel0.data());
+    B::copy(rho.data(), static_cast<std::int64_t>(rho.size()), rho0.data());
+  }
+  void restore_base() {
+    B::copy(pos0.data(), static_cast<std::int64_t>(pos.size()), pos.data());
+    B::copy(vel0.data(), static_cast<std::int64_t>(vel.size()), vel.data());
+    B::copy(rho0.data(), static_cast<std::int64_t>(rho.size()), rho.data());
+  }
+
+  static Real* or_null(Buf<Real>& b) { return b.empty() ? nullptr : b.data(); }
+  static const Real* or_null(const Buf<Real>& b) { return b.empty() ? nullptr : b.data(); }
+
+  // positions, velocities, densities; with_stage: p/rho^2 and alpha of this stage too
+  particles::FluidView<Dim> view(bool with_stage = false) const {
+    return {pos.data(), vel.data(), rho.data(), with_stage ? prho2.data() : nullptr,
+            with_stage ? or_null(alpha) : nullptr, n};
+  }
+
+  std::size_t bytes() const {
+    auto b = [](const auto& v) { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
+    return b(pos) + b(vel) + b(rho) + b(pos0) + b(vel0) + b(rho0) + b(drdt) + b(dvdt) + b(drho) + b(dudt) +
+           b(prho2) + b(omega2) + b(gradc) + b(vort) + b(alpha) + b(id) + b(key) + b(perm) + b(slot) +
+           b(cell_start) + b(behind) + b(crossed_ever);
+  }
+};
+
+}  // namespace riada::solver
