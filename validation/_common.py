@@ -17,7 +17,8 @@ from pathlib import Path
 import pandas as pd
 
 import riada
-from riada.run import case_fingerprint, resolved_case
+from riada.case.fingerprint import run_fingerprint
+from riada.run import resolved_case
 
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parent
@@ -49,7 +50,7 @@ def run_cached(case, name: str, threads: int | None = None) -> riada.io.RunResul
     if physics_set:
         name += "_set" + hashlib.sha1(" ".join(physics_set).encode()).hexdigest()[:8]
     out = RUNS / name
-    fp = case_fingerprint(resolved_case(case))
+    fp = run_fingerprint(resolved_case(case), trajectory=True)
     if (out / "run.json").exists():
         r = riada.read_run(out)
         status = r.info.get("status")

@@ -101,7 +101,7 @@ def run(case: Annotated[Path, typer.Argument(help="case file (TOML)")],
               "(nothing was written)")
     sim = _build(c, threads)
     d = sim.diagnostics
-    dummies = f" + {sim._solver.n_dummy} dummy" if sim._solver.n_dummy else ""
+    dummies = f" + {sim.n_dummy} dummy" if sim.n_dummy else ""
     out.print(f"riada {__version__}: {c.name} ({c.dim}D), {sim.n_fluid} fluid + {d.n_boundary} wall{dummies} particles, "
               f"{sim.threads} threads -> {folder}", highlight=False)
     if c.run.settle > 0 and not resume:

@@ -146,3 +146,11 @@ def hydrostatic_density(points: np.ndarray, surface: float, rho0: float, cs: flo
     B = rho0 * cs * cs / gamma
     p = rho0 * abs(g) * np.maximum(surface - z, 0.0)
     return rho0 * (1.0 + p / B) ** (1.0 / gamma)
+
+def default_domain(points: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray]:
+    """Bounding box of all particles, padded by 4h on every side and, upwards, by the
+    box's own height as well (room for jets and spray before a particle counts as out)."""
+    lo = points.min(axis=0) - 4 * h
+    hi = points.max(axis=0) + 4 * h
+    hi[-1] += points[:, -1].max() - points[:, -1].min()
+    return lo, hi

@@ -14,7 +14,6 @@ the current state is written first). run.json says which, when and where.
 
 from __future__ import annotations
 
-import hashlib
 import json
 import math
 import platform
@@ -23,15 +22,19 @@ import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
+from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 
 from . import __version__, _core
 from .case import Case, CaseError
+from .case.fingerprint import run_fingerprint
 from .post import front_position
 from .io import PvdSeries, RunDir, TimeSeriesWriter, read_checkpoint, write_checkpoint, write_particles
-from .simulation import Simulation, SimulationError
+from .errors import SimulationError
+
+if TYPE_CHECKING:
+    from .simulation import Simulation
 
 # Time-series columns (README, docs/theory/analysis.md): energies of the fluid (J; e_injected =
 # Delta E, the kinetic energy U_corr has added since t = 0), vorticity of the last RK
@@ -57,19 +60,10 @@ def resolved_case(case: Case) -> dict:
     return d
 
 
-def case_fingerprint(resolved: dict) -> str:
-    """Hash of what decides the trajectory: everything but the name, description, t_end
-    and thread count (results are identical across thread counts)."""
-    d = json.loads(json.dumps(resolved))
-    for k in ("name", "description"):
-        d.pop(k, None)
-    d.get("run", {}).pop("t_end", None)
-    d.get("run", {}).pop("threads", None)
-    return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:16]
 
 
-def build_info() -> dict:
-    return {"version": __version__, "real": _core.real_dtype, "openmp": bool(_core.openmp), "backend": "openmp",
+def build_info(backend: str = "openmp") -> dict:
+    return {"version": __version__, "real": _core.real_dtype, "openmp": bool(_core.openmp), "backend": backend,
             "python": platform.python_version(), "machine": platform.machine(), "processors": _core.num_procs(),
             # what the engine was compiled for: another target may round, and so end, differently
             "target": _core.target, "simd": _core.simd, "compiler": _core.compiler}
@@ -96,7 +90,7 @@ class Runner:
         self.sim, self.case = sim, case
         self.dir = RunDir(out)
         self.resolved = resolved_case(case)
-        self.fingerprint = case_fingerprint(self.resolved)
+        self.fingerprint = run_fingerprint(self.resolved, trajectory=True)
         self.pairs: list[int] = []
         tanks = [w for w in case.walls if w.kind == "tank"]
         self.floor = float(tanks[0].lo[-1]) if tanks else None  # for front_x
@@ -141,7 +135,7 @@ class Runner:
         steps = d.steps - steps0
         info = {
             "case": self.case.name, "status": status, "message": message, "t": d.t, "t_end": self.t_end,
-            "steps": d.steps, "build": build_info(), "threads": self.sim.threads,
+            "steps": d.steps, "build": build_info(self.sim.backend), "threads": self.sim.threads,
             "particles": {"fluid": self.sim.n_fluid, "boundary": d.n_boundary},
             "wall_s": round(wall_s, 3),
             "this_segment": {"from_t": t0, "steps": steps, "wall_s": round(self.segment_wall, 3),
@@ -171,7 +165,7 @@ class Runner:
             rd.write_case(self.resolved)
             if out.walls and len(sim.walls[0]):
                 write_particles(rd.walls, sim.walls[0], {"normal": sim.walls[1]})
-            if out.walls and sim._solver.n_dummy:
+            if out.walls and sim.n_dummy:
                 write_particles(rd.dummies, sim.dummies, {})
             self.pvd = PvdSeries(rd.pvd)
             self.frame = 0

@@ -15,14 +15,11 @@ import os
 import numpy as np
 
 from . import _core
+from .errors import SimulationError
+from .geometry import default_domain
 from .params import PhysicsParams
 
 _REAL = np.dtype(_core.real_dtype)
-
-
-class SimulationError(RuntimeError):
-    """The run went unstable (non-finite state, time-step collapse). The engine kept
-    the last good state; ``diagnostics`` describes it."""
 
 
 @dataclass(frozen=True)
@@ -69,13 +66,6 @@ def _soa(a, dim: int, n: int, what: str) -> np.ndarray:
     return np.ascontiguousarray(a.T, dtype=_REAL)
 
 
-def default_domain(points: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray]:
-    """Bounding box of all particles, padded by 4h on every side and, upwards, by the
-    box's own height as well (room for jets and spray before a particle counts as out)."""
-    lo = points.min(axis=0) - 4 * h
-    hi = points.max(axis=0) + 4 * h
-    hi[-1] += points[:, -1].max() - points[:, -1].min()
-    return lo, hi
 
 
 class Simulation:
@@ -357,6 +347,11 @@ class Simulation:
     @property
     def walls(self) -> tuple[np.ndarray, np.ndarray]:
         return self._solver.wall_pos().T, self._solver.wall_normal().T
+
+    @property
+    def n_dummy(self) -> int:
+        """Number of dummy wall particles (0 unless boundary = "dummy_adami2012")."""
+        return self._solver.n_dummy
 
     @property
     def dummies(self) -> np.ndarray:

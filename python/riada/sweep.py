@@ -28,7 +28,6 @@ the sweep goes on. The results gather into `OUT/results.csv` and `OUT/summary.pn
 
 from __future__ import annotations
 
-import hashlib
 import itertools
 import json
 import math
@@ -43,6 +42,7 @@ import numpy as np
 import pandas as pd
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
+from .case.fingerprint import run_fingerprint
 from .case.load import CaseError, load_case, read_toml
 from .run import resolved_case
 
@@ -123,14 +123,6 @@ def _toml_value(v: Any) -> str:
     return repr(v)
 
 
-def run_key(resolved: dict) -> str:
-    """Hash of everything that decides a run folder's contents (not its name,
-    description or thread count: results are identical across thread counts)."""
-    d = json.loads(json.dumps(resolved))
-    for k in ("name", "description"):
-        d.pop(k, None)
-    d.get("run", {}).pop("threads", None)
-    return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:16]
 
 
 def run_cost(resolved: dict) -> float:
@@ -185,7 +177,7 @@ def load_sweep(path: str | Path) -> Sweep:
         except CaseError as e:
             raise CaseError(f"{path}: point {i} ({values}): {e}") from None
         resolved = resolved_case(case)
-        sweep.points.append(Point(i, case_path, values, overrides, run_key(resolved), run_cost(resolved)))
+        sweep.points.append(Point(i, case_path, values, overrides, run_fingerprint(resolved), run_cost(resolved)))
     return sweep
 
 

@@ -8,7 +8,7 @@ import pytest
 
 from riada.case import CaseError, build_particles, load_case
 from riada.run import resolved_case
-from riada.sweep import run_key
+from riada.case.fingerprint import run_fingerprint
 
 CASE = Path(__file__).parents[2] / "cases" / "dam_break_2d.toml"
 
@@ -29,7 +29,7 @@ def test_noise_is_bounded_reproducible_and_seeded():
 
 
 def test_each_seed_is_its_own_run_and_negative_noise_is_refused():
-    k = {s: run_key(resolved_case(load_case(CASE, ["run.perturb_velocity=1e-6", f"run.perturb_seed={s}"])))
+    k = {s: run_fingerprint(resolved_case(load_case(CASE, ["run.perturb_velocity=1e-6", f"run.perturb_seed={s}"])))
          for s in (1, 2)}
     assert k[1] != k[2]
     with pytest.raises(CaseError, match="perturb_velocity"):

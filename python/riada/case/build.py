@@ -15,8 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..geometry import Tank, fill_box, hydrostatic_density
-from ..simulation import default_domain
+from ..geometry import Tank, default_domain, fill_box, hydrostatic_density
 from .load import CaseError
 from .schema import Case, FluidBox, SolidBox, TankWalls, WallSTL
 

@@ -1,0 +1,79 @@
+// Part of cpp/src/solver.cpp (one translation unit, which instantiates the Solver
+// variants): what the solver answers about a state without stepping it: rates (tests),
+// diagnostics, probes, pair counts, pressures.
+#pragma once
+
+namespace riada {
+
+template <int Dim, class Kernel, backend::Backend B>
+void Solver<Dim, Kernel, B>::set_probes(std::vector<Real> points, double interval, double S_min, std::vector<int> kinds,
+                                        std::vector<double> radius, std::vector<double> wall_spacing,
+                                        std::vector<Real> normals) {
+  probes_.set(std::move(points), interval, S_min, std::move(kinds), std::move(radius), std::move(wall_spacing),
+              std::move(normals), dummy_walls() ? bd_.dummies() : bd_.walls(), dummy_walls(), p_.dp, clk_.t);
+}
+
+template <int Dim, class Kernel, backend::Backend B>
+std::vector<double> Solver<Dim, Kernel, B>::probe_now() {
+  sort_fluid();  // cell lists of this state (a stable re-sort of sorted data changes nothing)
+  return probes_.values(context());
+}
+
+template <int Dim, class Kernel, backend::Backend B>
+void Solver<Dim, Kernel, B>::evaluate_rates() {
+  sort_fluid();
+  compute_stage_fields();
+  gather_rates(true, false, true);
+}
+
+template <int Dim, class Kernel, backend::Backend B>
+const Diagnostics& Solver<Dim, Kernel, B>::diagnostics() {
+  if (diag_version_ == version_) return diag_;
+  // the stage fields (p/rho^2, p_w) of the state being reported; no gather of all pairs
+  sort_fluid();
+  compute_stage_fields();
+  solver::measure<Dim, B>(diag_, context(), fl_, bd_.nb, dummy_walls(), clk_, p_.gravity);
+  diag_version_ = version_;
+  return diag_;
+}
+
+template <int Dim, class Kernel, backend::Backend B>
+std::int64_t Solver<Dim, Kernel, B>::count_pairs() {
+  sort_fluid();
+  const Kernel k = Kernel::make(Real(p_.h));
+  const Real supp2 = k.support() * k.support();
+  const Real r02 = Real(p_.lj_r0 * p_.lj_r0);
+  const neighbors::CellGrid<Dim> g = grid_;
+  const Index *cs = fl_.cell_start.data(), *ws = bd_.wcell_start.data();
+  const Real* pos = fl_.pos.data();
+  const Index n = fl_.n;
+  const particles::BoundaryView<Dim> wall = bd_.walls();
+  return B::reduce(
+      fl_.n_active, std::int64_t(0),
+      [=](std::int64_t a) {
+        const Vec<Dim> ra = particles::load<Dim>(pos, n, static_cast<Index>(a));
+        int c[Dim] = {};
+        g.coords(ra, c);
+        std::int64_t cnt = 0;
+        neighbors::for_each_neighbor_run(g, cs, c, [&](Index b0, Index b1) {
+          for (Index b = b0; b < b1; ++b)
+            if (b != a && norm2(ra - particles::load<Dim>(pos, n, b)) < supp2) ++cnt;
+        });
+        neighbors::for_each_wall_within<typename B::Walk>(g, ws, wall, ra, c, r02,
+                                                          [&](Index, const Vec<Dim>&, Real) { ++cnt; });
+        return cnt;
+      },
+      [](std::int64_t x, std::int64_t y) { return x + y; });
+}
+
+template <int Dim, class Kernel, backend::Backend B>
+std::vector<Real> Solver<Dim, Kernel, B>::pressure() const {
+  const physics::TaitEOS eos = physics::TaitEOS::make(Real(p_.rho0), Real(clk_.cs), Real(p_.gamma));
+  std::vector<Real> p(fl_.n);
+  const Real* rho = fl_.rho.data();
+  Real* out = p.data();
+  B::parallel_for(fl_.n, [=](std::int64_t i) { out[i] = eos.pressure(rho[i]); });
+  return p;
+}
+
+}  // namespace riada

@@ -1,0 +1,218 @@
+// Part of cpp/src/solver.cpp (one translation unit, which instantiates the Solver
+// variants): the pieces of one RK stage and of the end of a step: the stage fields,
+// the gather pass, the stage update, shifting, U_corr, the density filter, the state scan.
+#pragma once
+
+namespace riada {
+
+template <int Dim, class Kernel, backend::Backend B>
+void Solver<Dim, Kernel, B>::compute_stage_fields() {
+  const Ctx ctx = context();
+  const physics::TaitEOS eos = ctx.eos;
+  const Real* rho = fl_.rho.data();
+  Real* out = fl_.prho2.data();
+  B::parallel_for(fl_.n_active, [=](std::int64_t i) { out[i] = eos.pressure(rho[i]) / (rho[i] * rho[i]); });
+  if (bd_.nd > 0) {  // dummy walls: p_w from the fluid of this stage (the cell lists are fresh)
+    const auto dw = ctx.dummy_pressure();
+    B::parallel_for(bd_.nd, [=](std::int64_t w) { dw(static_cast<Index>(w)); });
+  }
+  alpha_max_ = p_.alpha;
+  if (p_.viscosity == Viscosity::alpha_vor) {
+    // alpha of this stage from the vorticity of the previous gather (one stage behind:
+    // the pair alpha needs alpha_b of every neighbour before the pass starts)
+    const physics::AlphaVorLopez2010 law = alpha_vor();
+    const Real* w = fl_.vort.data();
+    Real* al = fl_.alpha.data();
+    alpha_max_ = B::reduce(
+        fl_.n_active, 0.0,
+        [=](std::int64_t i) {
+          al[i] = law.alpha(w[i]);
+          return double(al[i]);
+        },
+        [](double x, double y) { return x > y ? x : y; });
+  }
+}
+
+template <int Dim, class Kernel, backend::Backend B>
+physics::AlphaVorLopez2010 Solver<Dim, Kernel, B>::alpha_vor() const {
+  return physics::AlphaVorLopez2010::make(p_.dp, p_.vor_c_min, p_.vor_c_max, p_.vor_exponent, p_.vor_alpha_low,
+                                          p_.vor_slope);
+}
+
+template <int Dim, class Kernel, backend::Backend B>
+void Solver<Dim, Kernel, B>::gather_rates(bool wall_check, bool shift, bool vort) {
+  const Ctx ctx = context();
+  interactions::FluidRates<Dim, Kernel, typename B::Walk> f;
+  const Real h = Real(p_.h);
+  f.kernel = ctx.kernel;
+  f.visc = physics::Monaghan1994::make(h, Real(p_.beta), Real(p_.eta2_factor));
+  f.xsph = physics::XSPH{Real(p_.xsph_eps), p_.xsph_bounded};
+  f.delta = physics::DeltaSPHMolteni2009::make(Real(p_.delta), h, Real(clk_.cs));
+  f.use_delta = p_.density_filter == DensityFilter::delta_sph_molteni2009 ||
+                p_.density_filter == DensityFilter::delta_sph_fourtakas2019;
+  if (p_.density_filter == DensityFilter::delta_sph_fourtakas2019)  // hydrostatic part left out (density.hpp)
+    for (int d = 0; d < Dim; ++d) f.delta.g_over_cs2[d] = Real(p_.rho0 * p_.gravity[d] / (clk_.cs * clk_.cs));
+  f.lj = ctx.lj;
+  f.grid = grid_;
+  f.cell_start = ctx.cell_start;
+  f.wall_cell_start = ctx.wall_cell_start;
+  f.wall_reach2 = Real(wall_reach() * wall_reach());
+  f.fluid = fl_.view(true);
+  f.wall = ctx.wall;
+  f.dummy = ctx.dummy;
+  f.dummy_cell_start = ctx.dummy_cell_start;
+  f.dummy_p = ctx.dummy_p;
+  f.dummy_rho = ctx.dummy_rho;
+  const Index n = fl_.n;
+  f.out = particles::RatesView<Dim>{fl_.drdt.data(), fl_.dvdt.data(), fl_.drho.data(), fl_.or_null(fl_.dudt),
+                                    wall_check && (p_.C_lj > 0 || p_.C_ac > 0) ? fl_.omega2.data() : nullptr,
+                                    shift ? fl_.gradc.data() : nullptr, vort ? fl_.or_null(fl_.vort) : nullptr, n};
+  f.gravity = ctx.gravity;
+  f.mass = ctx.mass;
+  f.cs = Real(clk_.cs);
+  f.alpha = Real(p_.alpha);
+  f.damping = Real(p_.damping);
+  f.tensile = physics::ArtificialPressureMonaghan2000{Real(p_.tensile_eps), Real(1) / f.kernel.w(Real(p_.dp))};
+  f.shifting = shifting();
+  f.shifting.inv_w_dp = f.tensile.inv_w_dp;
+  f.inv_C_lj2 = p_.C_lj > 0 ? Real(1.0 / (p_.C_lj * p_.C_lj)) : Real(0);
+  f.inv_C_ac2 = p_.C_ac > 0 ? Real(1.0 / (p_.C_ac * p_.C_ac)) : Real(0);
+  f.behind = wall_check ? fl_.behind.data() : nullptr;
+  ++gather_passes_[walk_ == backend::GatherWalk::direct ? 0 : 1];
+  B::gather_rates(f, fl_.n_active, walk_);
+  // behind-wall flags of this state -> ids that ever crossed; inactive (out-of-box)
+  // particles are frozen: zero rates
+  const Index na = fl_.n_active;
+  Real *drdt = fl_.drdt.data(), *dvdt = fl_.dvdt.data(), *drho = fl_.drho.data();
+  Real *dudt = fl_.or_null(fl_.dudt), *w = vort ? fl_.or_null(fl_.vort) : nullptr;
+  std::uint8_t *behind = fl_.behind.data(), *ever = fl_.crossed_ever.data();
+  const Index* id = fl_.id.data();
+  B::parallel_for(n, [=](std::int64_t i) {
+    if (i < na) {
+      if (wall_check && behind[i]) ever[id[i]] = 1;
+      return;
+    }
+    for (int d = 0; d < Dim; ++d) drdt[d * n + i] = dvdt[d * n + i] = Real(0);
+    drho[i] = Real(0);
+    if (dudt) dudt[i] = Real(0);
+    if (w) w[i] = Real(0);
+    behind[i] = 0;
+  });
+}
+
+template <int Dim, class Kernel, backend::Backend B>
+void Solver<Dim, Kernel, B>::update_stage(int stage, double dt) {
+  const integrators::TvdRk3Stage s = integrators::TvdRk3Stage::of(stage);
+  const Real h = Real(dt);
+  const Index n = fl_.n;
+  Real *pos = fl_.pos.data(), *vel = fl_.vel.data(), *rho = fl_.rho.data();
+  const Real *pos0 = fl_.pos0.data(), *vel0 = fl_.vel0.data(), *rho0 = fl_.rho0.data();
+  const Real *drdt = fl_.drdt.data(), *dvdt = fl_.dvdt.data(), *drho = fl_.drho.data();
+  B::parallel_for(fl_.n_active, [=](std::int64_t i) {
+    for (int d = 0; d < Dim; ++d) {
+      const std::int64_t k = d * n + i;
+      pos[k] = s.update(pos0[k], pos[k], drdt[k], h);
+      vel[k] = s.update(vel0[k], vel[k], dvdt[k], h);
+    }
+    rho[i] = s.update(rho0[i], rho[i], drho[i], h);
+  });
+}
+
+template <int Dim, class Kernel, backend::Backend B>
+physics::ShiftingLind2012 Solver<Dim, Kernel, B>::shifting() const {
+  return physics::ShiftingLind2012{Real(p_.shifting_A),  Real(p_.shifting_R),          Real(0),
+                                   Real(p_.shifting_fs), Real(p_.shifting_isolated), Real(p_.shifting_max * p_.dp)};
+}
+
+template <int Dim, class Kernel, backend::Backend B>
+void Solver<Dim, Kernel, B>::apply_shift(double dt) {
+  // after the last RK stage: grad C and div r are those of that stage's gather
+  const physics::ShiftingLind2012 sh = shifting();
+  const Real h = Real(p_.h), step = Real(dt);
+  const Index n = fl_.n;
+  Real* pos = fl_.pos.data();
+  const Real *vel = fl_.vel.data(), *gc = fl_.gradc.data();
+  B::parallel_for(fl_.n_active, [=](std::int64_t i) {
+    const Vec<Dim> g = particles::load<Dim>(gc, n, static_cast<Index>(i));
+    const Real speed = sqrt(norm2(particles::load<Dim>(vel, n, static_cast<Index>(i))));
+    const Real s = sh.factor(sqrt(norm2(g)), h, speed, step);
+    for (int d = 0; d < Dim; ++d) pos[d * n + i] += s * g[d];
+  });
+}
+
+template <int Dim, class Kernel, backend::Backend B>
+void Solver<Dim, Kernel, B>::apply_correction(double dt) {
+  // after the RK3 update, with du/dt of the last stage's gather (same particle order)
+  const physics::ThermoCorrection tc{p_.correction, Real(p_.correction_coef), Real(p_.correction_v_floor)};
+  const Real step = Real(dt);
+  const Index n = fl_.n;
+  const double m = clk_.mass;
+  Real* vel = fl_.vel.data();
+  const Real *rho = fl_.rho.data(), *dudt = fl_.dudt.data();
+  clk_.delta_e += B::reduce(
+      fl_.n_active, 0.0,
+      [=](std::int64_t i) {
+        Vec<Dim> v = particles::load<Dim>(vel, n, static_cast<Index>(i));
+        const Real v2 = norm2(v);
+        const Real f = tc.factor(sqrt(v2), dudt[i], step, rho[i]);
+        if (f == Real(1)) return 0.0;
+        v *= f;
+        particles::store<Dim>(vel, n, static_cast<Index>(i), v);
+        return 0.5 * m * (double(norm2(v)) - double(v2));
+      },
+      [](double x, double y) { return x + y; });
+}
+
+template <int Dim, class Kernel, backend::Backend B>
+void Solver<Dim, Kernel, B>::keep_pressure(double cs_before) {
+  const physics::TaitEOS from = physics::TaitEOS::make(Real(p_.rho0), Real(cs_before), Real(p_.gamma));
+  const physics::TaitEOS to = physics::TaitEOS::make(Real(p_.rho0), Real(clk_.cs), Real(p_.gamma));
+  Real* rho = fl_.rho.data();
+  B::parallel_for(fl_.n_active, [=](std::int64_t i) { rho[i] = to.density_keeping_pressure(rho[i], from); });
+}
+
+template <int Dim, class Kernel, backend::Backend B>
+void Solver<Dim, Kernel, B>::density_filter() {
+  if (p_.density_filter != DensityFilter::sigma_clip || fl_.n_active < 2) return;
+  const Real* rho = fl_.rho.data();
+  const double n = fl_.n_active;
+  const double mean =
+      B::reduce(fl_.n_active, 0.0, [=](std::int64_t i) { return double(rho[i]); }, [](double a, double b) { return a + b; }) /
+      n;
+  const double var = B::reduce(
+                         fl_.n_active, 0.0,
+                         [=](std::int64_t i) {
+                           const double d = rho[i] - mean;
+                           return d * d;
+                         },
+                         [](double a, double b) { return a + b; }) /
+                     n;
+  const physics::SigmaClip clip = physics::SigmaClip::make(mean, std::sqrt(var), p_.sigma_k);
+  Real* r = fl_.rho.data();
+  B::parallel_for(fl_.n_active, [=](std::int64_t i) { r[i] = clip.apply(r[i]); });
+}
+
+template <int Dim, class Kernel, backend::Backend B>
+void Solver<Dim, Kernel, B>::scan_state() {
+  // max |v| over the active particles (they set cs); non-finite values anywhere:
+  // a particle whose position went NaN is sorted out of the box, and must still count.
+  const Real *pos = fl_.pos.data(), *vel = fl_.vel.data(), *rho = fl_.rho.data();
+  const Index n = fl_.n, na = fl_.n_active;
+  const solver::Sums s = B::reduce(
+      n, solver::Sums{},
+      [=](std::int64_t i) {
+        double v2 = 0.0, r2 = 0.0;
+        for (int d = 0; d < Dim; ++d) {
+          v2 += double(vel[d * n + i]) * vel[d * n + i];
+          r2 += double(pos[d * n + i]) * pos[d * n + i];
+        }
+        const bool bad = !std::isfinite(v2) || !std::isfinite(r2) || !std::isfinite(rho[i]) || rho[i] <= Real(0);
+        return solver::Sums{(bad || i >= na) ? 0.0 : v2, bad ? 1.0 : 0.0};
+      },
+      [](solver::Sums a, solver::Sums b) { return solver::Sums{a.a > b.a ? a.a : b.a, a.b + b.b}; });
+  clk_.max_v = std::sqrt(s.a);
+  nonfinite_ = static_cast<std::int64_t>(s.b);
+  clk_.cs = integrators::sound_speed(clk_.max_v, p_.cs_factor, p_.cs_min);
+}
+
+}  // namespace riada
