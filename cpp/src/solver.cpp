@@ -23,26 +23,15 @@ void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument(what);
 }
 
-// the paper's two models (constructor and set_params)
-void require_models(const SolverParams& p) {
-  require(p.correction_coef >= 0 && p.correction_v_floor >= 0, "correction_coef and correction_v_floor must be >= 0");
-  require(p.vor_c_max >= p.vor_c_min && p.vor_c_min >= 0 && p.vor_alpha_low >= 0 && p.vor_slope >= 0,
-          "alpha_vor: need 0 <= c_min <= c_max, alpha_low >= 0 and slope >= 0");
-}
-
 }  // namespace
 
 template <int Dim, class Kernel, backend::Backend B>
 Solver<Dim, Kernel, B>::Solver(const SolverParams& p, Buf<Real> fluid_pos, Buf<Real> fluid_vel, Buf<Real> fluid_rho,
                                Buf<Real> wall_pos, Buf<Real> wall_normal)
     : p_(p) {
-  require(p.dp > 0 && p.h > 0, "dp and h must be positive");
-  require(p.rho0 > 0 && p.gamma >= 1, "rho0 must be positive and gamma >= 1");
-  require(p.cs_min > 0, "cs_min must be positive");
-  require(p.C_cv > 0 && p.C_f > 0, "C_cv and C_f must be positive");
-  require(p.lj_r0 > 0 && p.lj_r0 <= 2 * p.h, "lj_r0 must lie in (0, 2h]");
-  require(p.cell_factor >= 1.0, "cell_factor must be >= 1 (cells no smaller than 2h)");
-  require_models(p);
+  // Ranges are the schema's (python/riada/params.py); the engine checks only what its
+  // own memory depends on: a cell grid of positive size over a non-empty box.
+  require(p.dp > 0 && p.h() > 0 && p.cell_factor >= 1.0, "dp, h_factor and cell_factor must give cells >= 2h > 0");
   for (int d = 0; d < Dim; ++d)
     require(p.domain_hi[d] > p.domain_lo[d], "domain_hi must exceed domain_lo on every axis");
   require(fluid_pos.size() % Dim == 0, "fluid positions: size is not a multiple of dim");
@@ -53,7 +42,7 @@ Solver<Dim, Kernel, B>::Solver(const SolverParams& p, Buf<Real> fluid_pos, Buf<R
   require(wall_pos.size() % Dim == 0, "wall positions: size is not a multiple of dim");
   require(wall_normal.size() == wall_pos.size(), "wall normals: one per wall particle");
 
-  grid_ = neighbors::CellGrid<Dim>::make(p.domain_lo, p.domain_hi, 2.0 * p.h * p.cell_factor);
+  grid_ = neighbors::CellGrid<Dim>::make(p.domain_lo, p.domain_hi, 2.0 * p.h() * p.cell_factor);
   clk_.mass = p.rho0 * std::pow(p.dp, Dim);
   fl_.init(std::move(fluid_pos), std::move(fluid_vel), std::move(fluid_rho), p.rho0, grid_.ncells);
   ensure_buffers();
@@ -76,19 +65,13 @@ Solver<Dim, Kernel, B>::Solver(const SolverParams& p, Buf<Real> fluid_pos, Buf<R
 
 template <int Dim, class Kernel, backend::Backend B>
 void Solver<Dim, Kernel, B>::set_params(const SolverParams& p) {
-  require(p.dp == p_.dp && p.h == p_.h && p.rho0 == p_.rho0 && p.gamma == p_.gamma,
-          "set_params: dp, h, rho0 and gamma are fixed for the life of a solver");
+  require(p.dp == p_.dp && p.h_factor == p_.h_factor && p.rho0 == p_.rho0 && p.gamma == p_.gamma,
+          "set_params: dp, h_factor, rho0 and gamma are fixed for the life of a solver");
   require(p.cell_factor == p_.cell_factor, "set_params: cell_factor is fixed for the life of a solver");
   require(p.boundary == p_.boundary, "set_params: the wall model (boundary) is fixed for the life of a solver");
-  require_models(p);
   for (int d = 0; d < 3; ++d)
     require(p.domain_lo[d] == p_.domain_lo[d] && p.domain_hi[d] == p_.domain_hi[d],
             "set_params: the domain box is fixed for the life of a solver");
-  require(p.cs_min > 0 && p.C_cv > 0 && p.C_f > 0, "cs_min, C_cv and C_f must be positive");
-  require(p.C_lj >= 0 && p.C_ac >= 0, "C_lj and C_ac must be >= 0");
-  require(p.damping >= 0, "damping must be >= 0");
-  require(p.shifting_A >= 0 && p.shifting_R >= 0 && p.shifting_max >= 0, "shifting_A, shifting_R and shifting_max must be >= 0");
-  require(p.lj_r0 > 0 && p.lj_r0 <= 2 * p.h, "lj_r0 must lie in (0, 2h]");
   p_ = p;
   ensure_buffers();
   scan_state();
@@ -108,12 +91,12 @@ void Solver<Dim, Kernel, B>::set_dummy_walls(Buf<Real> pos, Buf<Real> normal) {
 template <int Dim, class Kernel, backend::Backend B>
 double Solver<Dim, Kernel, B>::wall_reach() const {
   // Lennard-Jones acts within r0; shifting needs the nearest wall normal within 2h
-  return p_.shifting_A > 0 ? std::max(p_.lj_r0, 2.0 * p_.h) : p_.lj_r0;
+  return p_.shifting_A > 0 ? std::max(p_.lj_r0, 2.0 * p_.h()) : p_.lj_r0;
 }
 
 template <int Dim, class Kernel, backend::Backend B>
 void Solver<Dim, Kernel, B>::ensure_buffers() {
-  fl_.ensure(p_.compute_dudt || p_.correction != CorrectionKind::none, p_.viscosity == Viscosity::alpha_vor,
+  fl_.ensure(p_.compute_dudt || p_.correction_kind != CorrectionKind::none, p_.viscosity == Viscosity::alpha_vor,
              p_.shifting_A > 0);
 }
 
@@ -136,7 +119,7 @@ double Solver<Dim, Kernel, B>::stable_dt(double dt_cap) {
         fl_.n_active, 0.0, [=](std::int64_t i) { return double(w2[i]); },
         [](double x, double y) { return x > y ? x : y; });
   }
-  double dt = integrators::time_step(p_.h, clk_.cs, alpha_max_, std::sqrt(max_a2), p_.C_cv, p_.C_f, max_s);
+  double dt = integrators::time_step(p_.h(), clk_.cs, alpha_max_, std::sqrt(max_a2), p_.C_cv, p_.C_f, max_s);
   if (!(dt >= p_.dt_min)) {
     std::ostringstream s;
     s << "time step collapsed to " << dt << " s (floor dt_min = " << p_.dt_min << " s) at t = " << clk_.t
@@ -165,7 +148,7 @@ Status Solver<Dim, Kernel, B>::step_once(double dt_cap) {
     update_stage(stage, dt);
     if (shift) apply_shift(dt);
   }
-  if (p_.correction != CorrectionKind::none) apply_correction(dt);
+  if (p_.correction_kind != CorrectionKind::none) apply_correction(dt);
   density_filter();
   const double cs_before = clk_.cs;
   scan_state();

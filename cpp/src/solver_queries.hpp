@@ -40,7 +40,7 @@ const Diagnostics& Solver<Dim, Kernel, B>::diagnostics() {
 template <int Dim, class Kernel, backend::Backend B>
 std::int64_t Solver<Dim, Kernel, B>::count_pairs() {
   sort_fluid();
-  const Kernel k = Kernel::make(Real(p_.h));
+  const Kernel k = Kernel::make(Real(p_.h()));
   const Real supp2 = k.support() * k.support();
   const Real r02 = Real(p_.lj_r0 * p_.lj_r0);
   const neighbors::CellGrid<Dim> g = grid_;

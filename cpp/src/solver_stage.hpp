@@ -35,15 +35,15 @@ void Solver<Dim, Kernel, B>::compute_stage_fields() {
 
 template <int Dim, class Kernel, backend::Backend B>
 physics::AlphaVorLopez2010 Solver<Dim, Kernel, B>::alpha_vor() const {
-  return physics::AlphaVorLopez2010::make(p_.dp, p_.vor_c_min, p_.vor_c_max, p_.vor_exponent, p_.vor_alpha_low,
-                                          p_.vor_slope);
+  return physics::AlphaVorLopez2010::make(p_.dp, p_.alpha_vor_c_min, p_.alpha_vor_c_max, p_.alpha_vor_exponent, p_.alpha_vor_alpha_low,
+                                          p_.alpha_vor_slope);
 }
 
 template <int Dim, class Kernel, backend::Backend B>
 void Solver<Dim, Kernel, B>::gather_rates(bool wall_check, bool shift, bool vort) {
   const Ctx ctx = context();
   interactions::FluidRates<Dim, Kernel, typename B::Walk> f;
-  const Real h = Real(p_.h);
+  const Real h = Real(p_.h());
   f.kernel = ctx.kernel;
   f.visc = physics::Monaghan1994::make(h, Real(p_.beta), Real(p_.eta2_factor));
   f.xsph = physics::XSPH{Real(p_.xsph_eps), p_.xsph_bounded};
@@ -128,7 +128,7 @@ template <int Dim, class Kernel, backend::Backend B>
 void Solver<Dim, Kernel, B>::apply_shift(double dt) {
   // after the last RK stage: grad C and div r are those of that stage's gather
   const physics::ShiftingLind2012 sh = shifting();
-  const Real h = Real(p_.h), step = Real(dt);
+  const Real h = Real(p_.h()), step = Real(dt);
   const Index n = fl_.n;
   Real* pos = fl_.pos.data();
   const Real *vel = fl_.vel.data(), *gc = fl_.gradc.data();
@@ -143,7 +143,7 @@ void Solver<Dim, Kernel, B>::apply_shift(double dt) {
 template <int Dim, class Kernel, backend::Backend B>
 void Solver<Dim, Kernel, B>::apply_correction(double dt) {
   // after the RK3 update, with du/dt of the last stage's gather (same particle order)
-  const physics::ThermoCorrection tc{p_.correction, Real(p_.correction_coef), Real(p_.correction_v_floor)};
+  const physics::ThermoCorrection tc{p_.correction_kind, Real(p_.correction_coef), Real(p_.correction_v_floor)};
   const Real step = Real(dt);
   const Index n = fl_.n;
   const double m = clk_.mass;

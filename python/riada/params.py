@@ -45,6 +45,8 @@ class CorrectionParams(BaseModel):
         "'energy' = |v'|^2 = |v|^2 + 2 coef du/dt dt (coef = fraction of the compression work returned); "
         "'none' = off")
     coef: float = Field(0.0, ge=0, description="U_corr coefficient: C_ucorr (paper) or C_E (energy)")
+    v_floor: float = Field(1e-6, ge=0, description="U_corr: below this speed (m/s) a particle has no direction "
+                           "to add kinetic energy along, and is left as it is")
 
 
 class PhysicsParams(BaseModel):
@@ -179,37 +181,46 @@ class PhysicsParams(BaseModel):
             return self.lj_r0
         return 0.5 * self.dp if self.boundary == "dummy_adami2012" else self.dp - 1e-4
 
+    def engine_values(self, dim: int) -> dict:
+        """Every physics key under the engine's name for it (a nested key joined by '_':
+        alpha_vor.c_min -> alpha_vor_c_min), with the defaults that depend on the run
+        resolved (lj_r0, shifting_fs, shifting_isolated, gravity padded to 3 components).
+        `kernel` picks the compiled engine and `dummy_layers` the particle builder: they
+        are not engine parameters."""
+        out = {}
+        for name in type(self).model_fields:
+            value = getattr(self, name)
+            if isinstance(value, BaseModel):
+                out.update({f"{name}_{k}": v for k, v in value.model_dump().items()})
+            elif name not in ENGINE_EXCLUDED:
+                out[name] = value
+        out["lj_r0"] = self.resolved_lj_r0
+        if self.shifting_fs is None:
+            out["shifting_fs"] = 2.75 if dim == 3 else 1.5
+        if self.shifting_isolated is None:
+            out["shifting_isolated"] = 1.0 if dim == 3 else 0.7
+        out["gravity"] = list(self.gravity) + [0.0] * (3 - dim)
+        return out
+
     def to_core(self, dim: int, domain_lo, domain_hi):
-        """The C++ SolverParams for a run in `dim` dimensions over the box [lo, hi)."""
+        """The C++ SolverParams for a run in `dim` dimensions over the box [lo, hi): every
+        engine field copied by name from `engine_values`, named options as C++ enums."""
         from . import _core
 
         if len(self.gravity) != dim:
             raise ValueError(f"gravity has {len(self.gravity)} components but the run is {dim}D")
+        values = self.engine_values(dim)
         p = _core.SolverParams()
-        p.dp, p.h, p.rho0, p.gamma = self.dp, self.h, self.rho0, self.gamma
-        p.cs_min, p.cs_factor = self.cs_min, self.cs_factor
-        p.alpha, p.beta, p.eta2_factor, p.xsph_eps = self.alpha, self.beta, self.eta2_factor, self.xsph_eps
-        p.gravity = list(self.gravity) + [0.0] * (3 - dim)
-        p.lj_D, p.lj_r0, p.lj_p1, p.lj_p2 = self.lj_D, self.resolved_lj_r0, self.lj_p1, self.lj_p2
-        p.dummy_p_min = self.dummy_p_min
-        p.boundary = getattr(_core.Boundary, self.boundary)
-        p.density_filter = getattr(_core.DensityFilter, self.density_filter)
-        p.sigma_k, p.delta = self.sigma_k, self.delta
-        p.C_cv, p.C_f, p.dt_min, p.cell_factor = self.C_cv, self.C_f, self.dt_min, self.cell_factor
-        p.C_lj, p.C_ac = self.C_lj, self.C_ac
-        p.damping = self.damping
-        p.viscosity = getattr(_core.Viscosity, self.viscosity)
-        a = self.alpha_vor
-        p.vor_c_min, p.vor_c_max, p.vor_exponent = a.c_min, a.c_max, a.exponent
-        p.vor_alpha_low, p.vor_slope = a.alpha_low, a.slope
-        p.correction = getattr(_core.CorrectionKind, self.correction.kind)
-        p.correction_coef = self.correction.coef
-        p.tensile_eps = self.tensile_eps
-        p.cs_keep_pressure = self.cs_keep_pressure
-        p.xsph_bounded = self.xsph_bounded
-        p.shifting_A, p.shifting_R, p.shifting_max = self.shifting_A, self.shifting_R, self.shifting_max
-        p.shifting_fs = self.shifting_fs if self.shifting_fs is not None else (2.75 if dim == 3 else 1.5)
-        p.shifting_isolated = self.shifting_isolated if self.shifting_isolated is not None else (1.0 if dim == 3 else 0.7)
+        for name in _core.SolverParams.physics_fields:
+            v = values[name]
+            if isinstance(v, str):  # a named option: the C++ enum of the same values
+                v = getattr(type(getattr(p, name)), v)
+            setattr(p, name, v)
         p.domain_lo = list(map(float, domain_lo)) + [0.0] * (3 - dim)
         p.domain_hi = list(map(float, domain_hi)) + [1.0] * (3 - dim)
         return p
+
+
+# schema keys that are not engine parameters: the compiled variant, the particle builder
+ENGINE_EXCLUDED = {"kernel": "selects the compiled engine (riada._core.<backend>.Solver<dim>D_<kernel>)",
+                   "dummy_layers": "how many dummy layers the particle builder lays (case/build.py)"}

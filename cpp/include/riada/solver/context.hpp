@@ -39,7 +39,7 @@ struct Context {
   static Context make(const SolverParams& p, const neighbors::CellGrid<Dim>& grid, const FluidStore<Dim, B>& fl,
                       BoundaryStore<Dim, B>& bd, double cs, double mass) {
     Context c;
-    c.kernel = Kernel::make(Real(p.h));
+    c.kernel = Kernel::make(Real(p.h()));
     c.eos = physics::TaitEOS::make(Real(p.rho0), Real(cs), Real(p.gamma));
     c.lj = physics::LennardJones::make(Real(p.lj_D), Real(p.lj_r0), p.lj_p1, p.lj_p2);
     c.grid = grid;

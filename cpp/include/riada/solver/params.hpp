@@ -18,56 +18,38 @@ enum class Viscosity : int { constant = 0, alpha_vor = 1 };
 enum class Boundary : int { lennard_jones = 0, dummy_adami2012 = 1 };
 using physics::CorrectionKind;
 
-// Everything the engine needs, in SI units. The Python layer fills every field.
+// The engine's parameters, one X(type, name) each. The name is the case file's physics
+// key (a nested key joined by '_': alpha_vor.c_min -> alpha_vor_c_min); its default,
+// range and meaning live in the schema alone (python/riada/params.py, `riada schema`),
+// and PhysicsParams.to_core copies every field of this list by name
+// (tests/case/test_params_reach_engine.py). No defaults here: a SolverParams is all
+// zeros until the Python layer fills it.
+#define RIADA_PHYSICS_PARAMS(X)                                                                          \
+  X(double, dp) X(double, h_factor) X(double, rho0) X(double, gamma) X(double, cs_min) X(double, cs_factor) \
+  X(bool, cs_keep_pressure) X(double, alpha) X(Viscosity, viscosity)                                     \
+  X(double, alpha_vor_c_min) X(double, alpha_vor_c_max) X(double, alpha_vor_exponent)                    \
+  X(double, alpha_vor_alpha_low) X(double, alpha_vor_slope)                                               \
+  X(CorrectionKind, correction_kind) X(double, correction_coef) X(double, correction_v_floor)            \
+  X(double, beta) X(double, eta2_factor) X(double, xsph_eps) X(bool, xsph_bounded)                        \
+  X(Boundary, boundary) X(double, dummy_p_min)                                                            \
+  X(double, lj_D) X(int, lj_p1) X(int, lj_p2) X(double, lj_r0)                                            \
+  X(DensityFilter, density_filter) X(double, sigma_k) X(double, delta)                                    \
+  X(double, C_cv) X(double, C_f) X(double, C_lj) X(double, C_ac) X(double, dt_min) X(double, cell_factor) \
+  X(double, tensile_eps) X(double, shifting_A) X(double, shifting_R) X(double, shifting_fs)               \
+  X(double, shifting_isolated) X(double, shifting_max) X(double, damping)
+
+// Set by the run, not by the case's physics table.
+#define RIADA_RUN_PARAMS(X) X(bool, compute_dudt) /* keep du/dt of eq. 17 even without a correction (tests) */
+
 struct SolverParams {
-  double dp = 0.02;
-  double h = 0.026;            // smoothing length (k_h * dp)
-  double rho0 = 1000.0;
-  double gamma = 7.0;
-  double cs_min = 10.0;        // lower bound of the sound speed (m/s)
-  double cs_factor = 10.0;     // cs = max(cs_factor * max|v|, cs_min)
-  bool cs_keep_pressure = false;  // when cs changes, remap densities so that p is continuous
-  double alpha = 0.01;         // Monaghan alpha (Viscosity::constant)
-  Viscosity viscosity = Viscosity::constant;
-  // alpha_vor (SPEC §2, paper eqs. 10-14): omega_min/max = c_min/c_max dp^exponent
-  double vor_c_min = 0.02, vor_c_max = 0.03, vor_exponent = -1.7;
-  double vor_alpha_low = 0.001, vor_slope = 3.0;
-  double beta = 0.0;
-  double eta2_factor = 0.01;   // eta^2 = eta2_factor h^2
-  double xsph_eps = 0.5;
-  bool xsph_bounded = true;    // own-velocity weight kept >= 1 - eps next to clumps (xsph.md); false = paper
-  double gravity[3] = {0.0, 0.0, -9.81};
-  Boundary boundary = Boundary::lennard_jones;
-  double lj_D = 5.0;
-  double lj_r0 = 0.0199;
-  int lj_p1 = 4;
-  int lj_p2 = 2;
-  DensityFilter density_filter = DensityFilter::sigma_clip;
-  double sigma_k = 2.0;        // clip to mean +- sigma_k * std
-  double delta = 0.1;          // delta-SPH coefficient
-  double C_cv = 1.0;           // paper 1.5 is unstable (docs/theory/time_step.md)
-  double C_f = 0.3;
-  double C_lj = 1.0;           // wall-spring limit dt <= C_lj / sqrt(k); 0 = off (paper)
-  double C_ac = 1.0;           // local acoustic limit dt <= C_ac / w_a; 0 = off (paper)
-  double dt_min = 1.0e-7;      // a step below this is a collapse: stop
-  double domain_lo[3] = {0.0, 0.0, 0.0};
-  double domain_hi[3] = {1.0, 1.0, 1.0};
-  double cell_factor = 1.0;    // cell size = cell_factor * 2h (>= 1)
-  double tensile_eps = 0.0;    // Monaghan (2000) artificial pressure (0.2 typical); 0 = off (paper)
-  // Particle shifting, Lind et al. (2012) / Skillen et al. (2013); A = 0: off (paper)
-  double shifting_A = 0.0;
-  double shifting_R = 0.2;
-  double shifting_fs = 2.75;       // div r below this is a free surface (3D 2.75, 2D 1.5)
-  double shifting_isolated = 1.0;  // div r below this is a splash, not shifted (3D 1.0, 2D 0.7)
-  double shifting_max = 0.1;       // |dr| <= shifting_max * dp per step
-  double damping = 0.0;        // dv/dt -= damping * v (1/s): dynamic relaxation, settling only
-  bool compute_dudt = false;   // keep du/dt of eq. 17 even without a correction (testing)
-  // Thermodynamic correction U_corr (SPEC §3, paper eq. 18)
-  CorrectionKind correction = CorrectionKind::none;
-  double correction_coef = 0.0;
-  double correction_v_floor = 1.0e-6;  // m/s: no direction to add along below this
-  // Dummy walls (Adami et al. 2012; Solver::set_dummy_walls): floor of the wall pressure
-  double dummy_p_min = 0.0;
+#define RIADA_DECLARE_PARAM(T, name) T name{};
+  RIADA_PHYSICS_PARAMS(RIADA_DECLARE_PARAM)
+  RIADA_RUN_PARAMS(RIADA_DECLARE_PARAM)
+#undef RIADA_DECLARE_PARAM
+  double gravity[3] = {};    // physics key `gravity`, padded to 3 components
+  double domain_lo[3] = {};  // the box particles must stay in (the run's domain)
+  double domain_hi[3] = {};
+  double h() const { return h_factor * dp; }  // smoothing length
 };
 
 enum class Status : int { ok = 0, non_finite = 1, dt_collapse = 2 };
