@@ -11,7 +11,7 @@ void Solver<Dim, Kernel, B>::compute_stage_fields() {
   const physics::TaitEOS eos = ctx.eos;
   const Real* rho = fl_.rho.data();
   Real* out = fl_.prho2.data();
-  B::parallel_for(fl_.n_active, [=](std::int64_t i) { out[i] = eos.pressure(rho[i]) / (rho[i] * rho[i]); });
+  B::parallel_for(fl_.n_active, [=](std::int64_t i) { out[i] = physics::p_over_rho2(eos.pressure(rho[i]), rho[i]); });
   if (bd_.nd > 0) {  // dummy walls: p_w from the fluid of this stage (the cell lists are fresh)
     const auto dw = ctx.dummy_pressure();
     B::parallel_for(bd_.nd, [=](std::int64_t w) { dw(static_cast<Index>(w)); });

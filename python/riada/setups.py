@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 
-from .geometry import Tank, hydrostatic_density
+from .case import Case
 from .params import PhysicsParams
 from .simulation import Simulation
 
@@ -23,24 +23,21 @@ def _physics(dp: float, dim: int, cs_min: float, overrides: dict) -> PhysicsPara
 
 
 def tank_with_block(tank_size, block_size, dp: float, dim: int, cs_min: float, wall_spacing: float | None = None,
-                    threads: int | None = None, **physics) -> Simulation:
-    """A fluid block at rest in the corner of an open tank, hydrostatic initial density."""
+                    threads: int | None = None, t_end: float = 10.0, **physics) -> Simulation:
+    """A fluid block at rest in the corner of an open tank, hydrostatic initial density:
+    the case of one tank and one fluid box, built by the case builder (riada.case), so
+    that a set-up and the same geometry in a case file give the same particles."""
     if dim == 2:  # the (x, z) plane: drop the width
         tank_size = (tank_size[0], tank_size[-1])
         block_size = (block_size[0], block_size[-1])
     params = _physics(dp, dim, cs_min, physics)
-    tank = Tank(lo=(0.0,) * dim, hi=tuple(tank_size), open_top=True).snapped(dp)
-    fluid = tank.fill((0.0,) * dim, block_size, dp)
-    wall_pos, wall_nrm = tank.wall_particles(wall_spacing or dp / 2)
-    g = abs(params.gravity[-1])
-    # the top layer stands for the cube up to z + dp/2
-    surface = fluid[:, -1].max() + 0.5 * dp
-    rho = hydrostatic_density(fluid, surface, params.rho0, params.cs_min, g, params.gamma)
-    dummy_pos = dummy_nrm = None
-    if params.boundary == "dummy_adami2012":
-        dummy_pos, dummy_nrm = tank.dummy_particles(dp, params.resolved_dummy_layers)
-    return Simulation(fluid, wall_pos, wall_nrm, params, fluid_rho=rho, threads=threads, dummy_pos=dummy_pos,
-                      dummy_normal=dummy_nrm)
+    tank = {"kind": "tank", "lo": [0.0] * dim, "hi": list(tank_size), "open_top": True}
+    if wall_spacing is not None:
+        tank["spacing"] = wall_spacing
+    case = Case.model_validate({
+        "schema_version": 1, "name": "setup", "dim": dim, "physics": params.model_dump(), "run": {"t_end": t_end},
+        "walls": [tank], "fluid": [{"kind": "box", "lo": [0.0] * dim, "hi": list(block_size)}]})
+    return Simulation.from_case(case, threads=threads)
 
 
 def lobovsky_dam_break(H: float = 0.3, dp: float = 0.02, dim: int = 3, cs_min: float | None = None,

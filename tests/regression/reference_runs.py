@@ -31,15 +31,26 @@ RUNS = {
 }
 
 FIELDS = ("position", "velocity", "density", "vorticity", "crossed_ever")
+# the end state's diagnostics, then its 6 wall loads
+DIAGNOSTICS = ("e_kin", "e_pot", "max_v", "rho_mean", "rho_std", "n_out", "n_behind_wall", "n_crossed_ever",
+               "vort_mean", "vort_max", "e_injected", "cs", "dt")
 
 
 def run(name: str, threads: int = 2) -> dict:
     case_file, overrides, t_end = RUNS[name]
     case = riada.load_case(ROOT / case_file, [*overrides, f"run.t_end={t_end}"])
     sim = riada.Simulation.from_case(case, threads=threads)
-    sim.advance(t_end)
+    # probes every 0.1 s: an interpolation in the column, and the downstream end wall
+    # (Lennard-Jones wall particles, or the dummies' p_w)
+    dim, dp = sim.dim, case.physics.dp
+    mid = [0.075] if dim == 3 else []
+    sim.set_probes([[0.3, *mid, 0.05], [1.6, *mid, 0.05]], interval=0.1, kinds=["interpolate", "wall"],
+                   radius=[0.0, 0.03], wall_spacing=[0.0, dp / 2])
+    d = sim.advance(t_end)
     state = sim.get_state()
     out = {k: np.asarray(state[k]) for k in FIELDS if k in state}
+    out["probes"] = np.asarray(sim.take_probe_samples())
+    out["diagnostics"] = np.array([getattr(d, k) for k in DIAGNOSTICS] + list(d.wall_load), dtype=np.float64)
     out["t"] = np.float64(state["t"])
     out["steps"] = np.int64(state["steps"])
     out["e_injected"] = np.float64(state["e_injected"])

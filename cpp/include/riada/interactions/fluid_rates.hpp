@@ -33,6 +33,7 @@
 #include "riada/particles/fields.hpp"
 #include "riada/physics/alpha_vor.hpp"
 #include "riada/physics/density.hpp"
+#include "riada/physics/momentum.hpp"
 #include "riada/physics/shifting.hpp"
 #include "riada/physics/tensile.hpp"
 #include "riada/physics/viscosity.hpp"
@@ -156,7 +157,7 @@ struct FluidRates {
     Real R = Real(0);
     if (feat.extras && tensile.eps > Real(0)) R = tensile.term(A.P, P_b, w);
     const Real mF = mass * F;
-    const Real fp = -mF * (A.P + P_b + R + pi);
+    const Real fp = physics::momentum_pair(mF, A.P, P_b, R, pi);
     const Real xw = xsph.weight(mass, rhobar, w);  // eps m W / rhobar
     t.cont = mF * vr;
     t.xs_S = mass / rhobar * w;
@@ -198,7 +199,7 @@ struct FluidRates {
     const Real rho_b = dummy_rho[b];
     const Real vr = dot(A.v, rab);
     const Real pi = visc.pi_ab(vr, r2, A.alpha, cs, Real(0.5) * (A.rho + rho_b));
-    const Real fp = -mF * (A.P + dummy_p[b] / (rho_b * rho_b) + pi);
+    const Real fp = physics::momentum_pair(mF, A.P, physics::p_over_rho2(dummy_p[b], rho_b), Real(0), pi);
     cont += mF * vr;
     if (use_delta) diff += delta.term<Dim>(A.rho, rho_b, rab, r2 * F, r2, mass / rho_b);
     for (int d = 0; d < Dim; ++d) acc[d] += fp * rab[d], D[d] += mF * rab[d];

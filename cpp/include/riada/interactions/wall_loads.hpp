@@ -11,6 +11,7 @@
 #include "riada/neighbors/cell_grid.hpp"
 #include "riada/neighbors/wall_walk.hpp"
 #include "riada/particles/fields.hpp"
+#include "riada/physics/momentum.hpp"
 #include "riada/physics/walls.hpp"
 
 namespace riada::interactions {
@@ -91,8 +92,11 @@ struct DummyWallLoads {
     neighbors::for_each_wall_within<Walk>(grid, dummy_cell_start, dummy, ra, c, supp2,
                                     [&](Index w, const Vec<Dim>& rab, Real r2) {
                                       const Real rho_w = dummy_rho[w];
-                                      const double kf = double(mass) * double(mass * kernel.f(sqrt(r2)) *
-                                                                              (P_a + dummy_p[w] / (rho_w * rho_w)));
+                                      // the pair's pressure force on a, reversed: on the wall
+                                      const Real P_w = physics::p_over_rho2(dummy_p[w], rho_w);
+                                      const double kf = double(mass) * double(-physics::momentum_pair(
+                                                                           mass * kernel.f(sqrt(r2)), P_a, P_w,
+                                                                           Real(0), Real(0)));
                                       add_load<Dim>(s, dummy.nrm(w), rab, kf);
                                     });
     return s;
