@@ -284,21 +284,20 @@ NB_MODULE(_core, m) {
   m.def("num_procs", &riada::backend::num_procs);
   m.def("set_threads", &riada::backend::set_threads, "n"_a);
 
-  nb::enum_<riada::DensityFilter>(m, "DensityFilter")
-      .value("none", riada::DensityFilter::none)
-      .value("sigma_clip", riada::DensityFilter::sigma_clip)
-      .value("delta_sph_molteni2009", riada::DensityFilter::delta_sph_molteni2009)
-      .value("delta_sph_fourtakas2019", riada::DensityFilter::delta_sph_fourtakas2019);
-  nb::enum_<riada::Viscosity>(m, "Viscosity")
-      .value("constant", riada::Viscosity::constant)
-      .value("alpha_vor", riada::Viscosity::alpha_vor);
-  nb::enum_<riada::Boundary>(m, "Boundary")
-      .value("lennard_jones", riada::Boundary::lennard_jones)
-      .value("dummy_adami2012", riada::Boundary::dummy_adami2012);
-  nb::enum_<riada::CorrectionKind>(m, "CorrectionKind")
-      .value("none", riada::CorrectionKind::none)
-      .value("paper", riada::CorrectionKind::paper)
-      .value("energy", riada::CorrectionKind::energy);
+  // the named options, from the same lists as the C++ enums (solver/params.hpp)
+#define RIADA_BIND_ENUM(Name, LIST)                             \
+  {                                                            \
+    using E = riada::Name;                                     \
+    nb::enum_<E> e(m, #Name);                                  \
+    LIST(RIADA_BIND_VALUE)                                     \
+  }
+#define RIADA_BIND_VALUE(v) e.value(#v, E::v);
+  RIADA_BIND_ENUM(DensityFilter, RIADA_DENSITY_FILTERS)
+  RIADA_BIND_ENUM(Viscosity, RIADA_VISCOSITIES)
+  RIADA_BIND_ENUM(Boundary, RIADA_BOUNDARIES)
+  RIADA_BIND_ENUM(CorrectionKind, RIADA_CORRECTION_KINDS)
+#undef RIADA_BIND_VALUE
+#undef RIADA_BIND_ENUM
   nb::enum_<riada::Status>(m, "Status")
       .value("ok", riada::Status::ok)
       .value("non_finite", riada::Status::non_finite)

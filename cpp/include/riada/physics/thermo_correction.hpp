@@ -12,7 +12,10 @@
 
 namespace riada::physics {
 
-enum class CorrectionKind : int { none = 0, paper = 1, energy = 2 };
+#define RIADA_CORRECTION_KINDS(X) X(none) X(paper) X(energy)
+#define RIADA_CORRECTION_VALUE(name) name,
+enum class CorrectionKind : int { RIADA_CORRECTION_KINDS(RIADA_CORRECTION_VALUE) };
+#undef RIADA_CORRECTION_VALUE
 
 struct ThermoCorrection {
   CorrectionKind kind;

@@ -10,12 +10,20 @@
 
 namespace riada {
 
-enum class DensityFilter : int { none = 0, sigma_clip = 1, delta_sph_molteni2009 = 2, delta_sph_fourtakas2019 = 3 };
-enum class Viscosity : int { constant = 0, alpha_vor = 1 };
+// The named options of the case file, one X(name) each, in the order of their values;
+// the C++ enum and its Python binding are both made from the list (RIADA_ENUM).
+#define RIADA_DENSITY_FILTERS(X) X(none) X(sigma_clip) X(delta_sph_molteni2009) X(delta_sph_fourtakas2019)
+#define RIADA_VISCOSITIES(X) X(constant) X(alpha_vor)
 // The wall model (docs/theory/walls.md): Lennard-Jones wall particles (paper eq. 6), or
 // dummy particles with the extrapolated pressure of Adami et al. (2012) and the
 // Lennard-Jones particles as a backstop (solver/boundary.hpp).
-enum class Boundary : int { lennard_jones = 0, dummy_adami2012 = 1 };
+#define RIADA_BOUNDARIES(X) X(lennard_jones) X(dummy_adami2012)
+
+#define RIADA_ENUM_VALUE(name) name,
+#define RIADA_ENUM(Name, LIST) enum class Name : int { LIST(RIADA_ENUM_VALUE) };
+RIADA_ENUM(DensityFilter, RIADA_DENSITY_FILTERS)
+RIADA_ENUM(Viscosity, RIADA_VISCOSITIES)
+RIADA_ENUM(Boundary, RIADA_BOUNDARIES)
 using physics::CorrectionKind;
 
 // The engine's parameters, one X(type, name) each. The name is the case file's physics
