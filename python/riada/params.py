@@ -151,9 +151,9 @@ class PhysicsParams(BaseModel):
             raise ValueError("gravity must have 2 or 3 components")
         if self.lj_p1 <= self.lj_p2:
             raise ValueError(f"lj_p1 ({self.lj_p1}) must exceed lj_p2 ({self.lj_p2}) for a repulsive wall")
-        if self.boundary == "dummy_adami2012" and self.density_filter == "sigma_clip":
+        if self.uses_dummies and self.density_filter == "sigma_clip":
             raise ValueError(
-                "boundary = 'dummy_adami2012' does not go with density_filter = 'sigma_clip': the clip caps every "
+                f"boundary = {self.boundary!r} does not go with density_filter = 'sigma_clip': the clip caps every "
                 "density at mean + sigma_k std, so a wall impact cannot build the pressure that stops the jet, and "
                 "the dummies let it through (H30 dam break, dp = 0.02 m: 33 particles through the far wall by "
                 "t = 1.1 s). Use density_filter = 'delta_sph_fourtakas2019' (or 'delta_sph_molteni2009', 'none') with dummy walls "
@@ -162,6 +162,12 @@ class PhysicsParams(BaseModel):
         if r0 <= 0 or r0 > 2 * self.h:
             raise ValueError(f"lj_r0 = {r0} m must lie in (0, 2h = {2 * self.h} m]")
         return self
+
+    @property
+    def uses_dummies(self) -> bool:
+        """The wall model fills the solids behind the walls with dummy particles (every
+        model but the paper's Lennard-Jones walls)."""
+        return self.boundary != "lennard_jones"
 
     @property
     def h(self) -> float:
@@ -179,7 +185,7 @@ class PhysicsParams(BaseModel):
         next to dummy walls a backstop at dp/2, the effective wall (walls.md)."""
         if self.lj_r0 is not None:
             return self.lj_r0
-        return 0.5 * self.dp if self.boundary == "dummy_adami2012" else self.dp - 1e-4
+        return 0.5 * self.dp if self.uses_dummies else self.dp - 1e-4
 
     def engine_values(self, dim: int) -> dict:
         """Every physics key under the engine's name for it (a nested key joined by '_':

@@ -103,7 +103,7 @@ class Simulation:
         fluid_rho = np.asarray(fluid_rho, dtype=float)
         if fluid_rho.shape != (n,):
             raise ValueError(f"fluid_rho: expected shape ({n},), got {fluid_rho.shape}")
-        if (dummy_pos is None) != (params.boundary == "lennard_jones"):
+        if (dummy_pos is None) == params.uses_dummies:
             raise ValueError(f"boundary = {params.boundary!r}: "
                              + ("dummy_pos and dummy_normal are needed" if dummy_pos is None else
                                 "dummy_pos is given, but the Lennard-Jones walls have no dummies"))

@@ -109,7 +109,7 @@ class Solver {
  private:
   using Ctx = solver::Context<Dim, Kernel, typename B::Walk>;
   Ctx context() { return Ctx::make(p_, grid_, fl_, bd_, clk_.cs, clk_.mass); }
-  bool dummy_walls() const { return p_.boundary == Boundary::dummy_adami2012; }
+  bool dummy_walls() const { return p_.boundary != Boundary::lennard_jones; }  // a model with dummies
   void sort_fluid() { fl_.sort(grid_); }
   void compute_stage_fields();  // p/rho^2, dummy p_w and, with alpha_vor, alpha from the lagged vorticity
   void gather_rates(bool wall_check, bool shift = false, bool vort = false);

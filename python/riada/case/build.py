@@ -121,7 +121,7 @@ def _build(case: Case) -> Particles:
         wall_pos.append(pos)
         wall_nrm.append(nrm)
         wall_counts.append(len(pos))
-    dummy_pos, dummy_nrm = _dummies(case, tanks, origin) if p.boundary == "dummy_adami2012" else (None, None)
+    dummy_pos, dummy_nrm = _dummies(case, tanks, origin) if p.uses_dummies else (None, None)
     wall_pos = np.concatenate(wall_pos) if wall_pos else np.zeros((0, dim))
     wall_nrm = np.concatenate(wall_nrm) if wall_nrm else np.zeros((0, dim))
     # tanks and boxes are carved analytically; STL walls by distance to their particles
@@ -221,7 +221,7 @@ def _dummies(case: Case, tanks, origin) -> tuple[np.ndarray, np.ndarray]:
         elif isinstance(w, SolidBox):
             q, n = _solid_box_dummies(w, dp, layers, origin)
         else:
-            raise CaseError(f"walls[{i}]: physics.boundary = 'dummy_adami2012' supports tanks and solid boxes, "
+            raise CaseError(f"walls[{i}]: physics.boundary = {p.boundary!r} supports tanks and solid boxes, "
                             "not STL walls (use boundary = 'lennard_jones')")
         pos.append(q)
         nrm.append(n)
