@@ -335,13 +335,16 @@ NB_MODULE(_core, m) {
           });
 
   // one submodule per backend, the same Solver classes in each (backend/concept.hpp)
-  nb::module_ omp = m.def_submodule("openmp", "the OpenMP CPU backend");
-  nb::module_ ser = m.def_submodule("serial", "the serial CPU backend (one thread; the same bits as openmp)");
-#define RIADA_BIND(DIM, KERNEL, NAME)                                        \
-  bind_solver<DIM, KERNEL, riada::backend::OpenMP>(omp, "Solver" #NAME); \
-  bind_solver<DIM, KERNEL, riada::backend::Serial>(ser, "Solver" #NAME);
-  RIADA_FOR_EACH_VARIANT(RIADA_BIND)
-  m.attr("backends") = std::vector<std::string>{riada::backend::OpenMP::name, riada::backend::Serial::name};
+  std::vector<std::string> backends;
+#define RIADA_BIND(DIM, KERNEL, NAME, BACKEND) bind_solver<DIM, KERNEL, BACKEND>(sub, "Solver" #NAME);
+#define RIADA_BIND_BACKEND(BACKEND, NAME)                                  \
+  {                                                                         \
+    nb::module_ sub = m.def_submodule(#NAME, "the " #NAME " backend");     \
+    RIADA_FOR_EACH_VARIANT(RIADA_BIND, BACKEND)                             \
+    backends.push_back(#NAME);                                              \
+  }
+  RIADA_FOR_EACH_BACKEND(RIADA_BIND_BACKEND)
+  m.attr("backends") = backends;
 
   nb::module_ t = m.def_submodule("testing", "the engine's formulas exposed for the test suite");
   t.def("kernel_w", [](const std::string& k, int dim, InD1 r, double h) { return kernel_dispatch(k, dim, r, h, false); },

@@ -8,7 +8,6 @@
 #include <stdexcept>
 #include <utility>
 
-#include "riada/backend/serial.hpp"
 #include "riada/integrators/time_step.hpp"
 #include "riada/integrators/tvd_rk3_shu_osher1988.hpp"
 #include "riada/physics/eos.hpp"
@@ -227,9 +226,8 @@ void Solver<Dim, Kernel, B>::sync() {
 
 namespace riada {
 
-#define RIADA_INSTANTIATE(DIM, KERNEL, NAME)                \
-  template class Solver<DIM, KERNEL, backend::OpenMP>;  \
-  template class Solver<DIM, KERNEL, backend::Serial>;
-RIADA_FOR_EACH_VARIANT(RIADA_INSTANTIATE)
+#define RIADA_INSTANTIATE(DIM, KERNEL, NAME, BACKEND) template class Solver<DIM, KERNEL, BACKEND>;
+#define RIADA_INSTANTIATE_BACKEND(BACKEND, NAME) RIADA_FOR_EACH_VARIANT(RIADA_INSTANTIATE, BACKEND)
+RIADA_FOR_EACH_BACKEND(RIADA_INSTANTIATE_BACKEND)
 
 }  // namespace riada
