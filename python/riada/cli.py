@@ -270,9 +270,11 @@ def info():
     out.print(f"riada {__version__}")
     out.print(f"  real type   : {_core.real_dtype}")
     out.print(f"  compiled for: {_core.target} ({_core.simd} vectors), {_core.compiler}")
-    out.print(f"  backends    : openmp ({'on' if _core.openmp else 'off: serial build'}); cuda: not built")
+    omp = "" if _core.openmp else " (built without OpenMP: one thread)"
+    out.print(f"  backends    : {', '.join(_core.backends)}{omp}; cuda: not built")
     out.print(f"  processors  : {_core.num_procs()}, OpenMP max threads {_core.max_threads()}")
-    out.print(f"  variants    : {', '.join(n for n in dir(_core) if n.startswith('Solver') and n[6:7].isdigit())}")
+    first = getattr(_core, _core.backends[0])
+    out.print(f"  variants    : {', '.join(n for n in dir(first) if n.startswith('Solver') and n[6:7].isdigit())}")
 
 
 @app.command()
