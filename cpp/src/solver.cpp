@@ -25,8 +25,9 @@ void require(bool ok, const std::string& what) {
 }  // namespace
 
 template <int Dim, class Kernel, backend::Backend B>
-Solver<Dim, Kernel, B>::Solver(const SolverParams& p, Buf<Real> fluid_pos, Buf<Real> fluid_vel, Buf<Real> fluid_rho,
-                               Buf<Real> wall_pos, Buf<Real> wall_normal)
+Solver<Dim, Kernel, B>::Solver(const SolverParams& p, std::vector<Real> fluid_pos, std::vector<Real> fluid_vel,
+                               std::vector<Real> fluid_rho, std::vector<Real> wall_pos,
+                               std::vector<Real> wall_normal)
     : p_(p) {
   // Ranges are the schema's (python/riada/params.py); the engine checks only what its
   // own memory depends on: a cell grid of positive size over a non-empty box.
@@ -51,9 +52,10 @@ Solver<Dim, Kernel, B>::Solver(const SolverParams& p, Buf<Real> fluid_pos, Buf<R
   sort_fluid();
   if (fl_.n_active != fl_.n) {
     const Index i = fl_.n_active;
-    const Vec<Dim> r = particles::load<Dim>(fl_.pos.data(), n, i);
+    const Vec<Dim> r = fl_.host_r(fl_.pos, i);
     std::ostringstream s;
-    s << (n - fl_.n_active) << " fluid particles lie outside the domain box, e.g. particle " << fl_.id[i] << " at (";
+    s << (n - fl_.n_active) << " fluid particles lie outside the domain box, e.g. particle "
+      << B::load(fl_.id.data(), i) << " at (";
     for (int d = 0; d < Dim; ++d) s << (d ? ", " : "") << r[d];
     s << ")";
     throw std::invalid_argument(s.str());
@@ -78,7 +80,7 @@ void Solver<Dim, Kernel, B>::set_params(const SolverParams& p) {
 }
 
 template <int Dim, class Kernel, backend::Backend B>
-void Solver<Dim, Kernel, B>::set_dummy_walls(Buf<Real> pos, Buf<Real> normal) {
+void Solver<Dim, Kernel, B>::set_dummy_walls(std::vector<Real> pos, std::vector<Real> normal) {
   require(dummy_walls(), "set_dummy_walls: the wall model (boundary) is not dummy_adami2012");
   require(pos.size() % Dim == 0, "dummy wall positions: size is not a multiple of dim");
   require(normal.size() == pos.size(), "dummy wall normals: one per dummy particle");
@@ -105,7 +107,7 @@ double Solver<Dim, Kernel, B>::stable_dt(double dt_cap) {
   const Index n = fl_.n;
   const double max_a2 = B::reduce(
       fl_.n_active, 0.0,
-      [=](std::int64_t i) {
+      RIADA_LAMBDA(std::int64_t i) {
         double s = 0.0;
         for (int d = 0; d < Dim; ++d) s += double(a[d * n + i]) * a[d * n + i];
         return s;
@@ -115,7 +117,7 @@ double Solver<Dim, Kernel, B>::stable_dt(double dt_cap) {
   if (p_.C_lj > 0 || p_.C_ac > 0) {
     const Real* w2 = fl_.omega2.data();
     max_s = B::reduce(
-        fl_.n_active, 0.0, [=](std::int64_t i) { return double(w2[i]); },
+        fl_.n_active, 0.0, RIADA_LAMBDA(std::int64_t i) { return double(w2[i]); },
         [](double x, double y) { return x > y ? x : y; });
   }
   double dt = integrators::time_step(p_.h(), clk_.cs, alpha_max_, std::sqrt(max_a2), p_.C_cv, p_.C_f, max_s);
@@ -168,18 +170,19 @@ Status Solver<Dim, Kernel, B>::restore_last_good(double dt, double delta_e_befor
   const Index* id = fl_.id.data();
   const Index worst = B::reduce(
       n, n,
-      [=](std::int64_t i) {
+      RIADA_LAMBDA(std::int64_t i) {
         bool bad = !std::isfinite(rho[i]) || rho[i] <= Real(0);
         for (int d = 0; d < Dim; ++d) bad = bad || !std::isfinite(pos[d * n + i]) || !std::isfinite(vel[d * n + i]);
         return bad ? static_cast<Index>(i) : n;
       },
-      [=](Index x, Index y) { return x == n ? y : y == n ? x : (id[y] < id[x] ? y : x); });
+      RIADA_LAMBDA(Index x, Index y) { return x == n ? y : y == n ? x : (id[y] < id[x] ? y : x); });
   std::ostringstream s;
   s << nonfinite_ << " fluid particles got a non-finite or non-positive velocity/density in the step from t = "
     << clk_.t << " s (dt = " << dt << " s, cs = " << clk_.cs << " m/s); state restored to t = " << clk_.t << " s";
   if (worst < n) {
-    s << "; first: particle " << fl_.id[worst] << ", last good position (";
-    for (int d = 0; d < Dim; ++d) s << (d ? ", " : "") << fl_.pos0[d * n + worst];
+    const Vec<Dim> r = fl_.host_r(fl_.pos0, worst);
+    s << "; first: particle " << B::load(fl_.id.data(), worst) << ", last good position (";
+    for (int d = 0; d < Dim; ++d) s << (d ? ", " : "") << r[d];
     s << ") m";
   }
   diag_.message = s.str();

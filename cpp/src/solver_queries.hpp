@@ -9,8 +9,13 @@ template <int Dim, class Kernel, backend::Backend B>
 void Solver<Dim, Kernel, B>::set_probes(std::vector<Real> points, double interval, double S_min, std::vector<int> kinds,
                                         std::vector<double> radius, std::vector<double> wall_spacing,
                                         std::vector<Real> normals) {
+  // patches are made of the wall particles, or of the dummies with dummy walls (on the host)
+  const bool dw = dummy_walls();
+  const std::vector<Real> pos = B::download(dw ? bd_.dpos : bd_.wpos);
+  const std::vector<std::int8_t> nrm = B::download(dw ? bd_.dnrm : bd_.wnrm);
+  const particles::BoundaryView<Dim> wall{pos.data(), nrm.data(), dw ? bd_.nd : bd_.nb};
   probes_.set(std::move(points), interval, S_min, std::move(kinds), std::move(radius), std::move(wall_spacing),
-              std::move(normals), dummy_walls() ? bd_.dummies() : bd_.walls(), dummy_walls(), p_.dp, clk_.t);
+              std::move(normals), wall, dw, p_.dp, clk_.t);
 }
 
 template <int Dim, class Kernel, backend::Backend B>
@@ -50,7 +55,7 @@ std::int64_t Solver<Dim, Kernel, B>::count_pairs() {
   const particles::BoundaryView<Dim> wall = bd_.walls();
   return B::reduce(
       fl_.n_active, std::int64_t(0),
-      [=](std::int64_t a) {
+      RIADA_LAMBDA(std::int64_t a) {
         const Vec<Dim> ra = particles::load<Dim>(pos, n, static_cast<Index>(a));
         int c[Dim] = {};
         g.coords(ra, c);
@@ -69,11 +74,11 @@ std::int64_t Solver<Dim, Kernel, B>::count_pairs() {
 template <int Dim, class Kernel, backend::Backend B>
 std::vector<Real> Solver<Dim, Kernel, B>::pressure() const {
   const physics::TaitEOS eos = physics::TaitEOS::make(Real(p_.rho0), Real(clk_.cs), Real(p_.gamma));
-  std::vector<Real> p(fl_.n);
+  Buf<Real> p(fl_.n);
   const Real* rho = fl_.rho.data();
   Real* out = p.data();
-  B::parallel_for(fl_.n, [=](std::int64_t i) { out[i] = eos.pressure(rho[i]); });
-  return p;
+  B::parallel_for(fl_.n, RIADA_LAMBDA(std::int64_t i) { out[i] = eos.pressure(rho[i]); });
+  return B::download(p);
 }
 
 }  // namespace riada

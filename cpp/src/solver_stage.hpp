@@ -11,10 +11,10 @@ void Solver<Dim, Kernel, B>::compute_stage_fields() {
   const physics::TaitEOS eos = ctx.eos;
   const Real* rho = fl_.rho.data();
   Real* out = fl_.prho2.data();
-  B::parallel_for(fl_.n_active, [=](std::int64_t i) { out[i] = physics::p_over_rho2(eos.pressure(rho[i]), rho[i]); });
+  B::parallel_for(fl_.n_active, RIADA_LAMBDA(std::int64_t i) { out[i] = physics::p_over_rho2(eos.pressure(rho[i]), rho[i]); });
   if (bd_.nd > 0) {  // dummy walls: p_w from the fluid of this stage (the cell lists are fresh)
     const auto dw = ctx.dummy_pressure();
-    B::parallel_for(bd_.nd, [=](std::int64_t w) { dw(static_cast<Index>(w)); });
+    B::parallel_for(bd_.nd, RIADA_LAMBDA(std::int64_t w) { dw(static_cast<Index>(w)); });
   }
   alpha_max_ = p_.alpha;
   if (p_.viscosity == Viscosity::alpha_vor) {
@@ -25,7 +25,7 @@ void Solver<Dim, Kernel, B>::compute_stage_fields() {
     Real* al = fl_.alpha.data();
     alpha_max_ = B::reduce(
         fl_.n_active, 0.0,
-        [=](std::int64_t i) {
+        RIADA_LAMBDA(std::int64_t i) {
           al[i] = law.alpha(w[i]);
           return double(al[i]);
         },
@@ -87,7 +87,7 @@ void Solver<Dim, Kernel, B>::gather_rates(bool wall_check, bool shift, bool vort
   Real *dudt = fl_.or_null(fl_.dudt), *w = vort ? fl_.or_null(fl_.vort) : nullptr;
   std::uint8_t *behind = fl_.behind.data(), *ever = fl_.crossed_ever.data();
   const Index* id = fl_.id.data();
-  B::parallel_for(n, [=](std::int64_t i) {
+  B::parallel_for(n, RIADA_LAMBDA(std::int64_t i) {
     if (i < na) {
       if (wall_check && behind[i]) ever[id[i]] = 1;
       return;
@@ -108,7 +108,7 @@ void Solver<Dim, Kernel, B>::update_stage(int stage, double dt) {
   Real *pos = fl_.pos.data(), *vel = fl_.vel.data(), *rho = fl_.rho.data();
   const Real *pos0 = fl_.pos0.data(), *vel0 = fl_.vel0.data(), *rho0 = fl_.rho0.data();
   const Real *drdt = fl_.drdt.data(), *dvdt = fl_.dvdt.data(), *drho = fl_.drho.data();
-  B::parallel_for(fl_.n_active, [=](std::int64_t i) {
+  B::parallel_for(fl_.n_active, RIADA_LAMBDA(std::int64_t i) {
     for (int d = 0; d < Dim; ++d) {
       const std::int64_t k = d * n + i;
       pos[k] = s.update(pos0[k], pos[k], drdt[k], h);
@@ -132,7 +132,7 @@ void Solver<Dim, Kernel, B>::apply_shift(double dt) {
   const Index n = fl_.n;
   Real* pos = fl_.pos.data();
   const Real *vel = fl_.vel.data(), *gc = fl_.gradc.data();
-  B::parallel_for(fl_.n_active, [=](std::int64_t i) {
+  B::parallel_for(fl_.n_active, RIADA_LAMBDA(std::int64_t i) {
     const Vec<Dim> g = particles::load<Dim>(gc, n, static_cast<Index>(i));
     const Real speed = sqrt(norm2(particles::load<Dim>(vel, n, static_cast<Index>(i))));
     const Real s = sh.factor(sqrt(norm2(g)), h, speed, step);
@@ -151,7 +151,7 @@ void Solver<Dim, Kernel, B>::apply_correction(double dt) {
   const Real *rho = fl_.rho.data(), *dudt = fl_.dudt.data();
   clk_.delta_e += B::reduce(
       fl_.n_active, 0.0,
-      [=](std::int64_t i) {
+      RIADA_LAMBDA(std::int64_t i) {
         Vec<Dim> v = particles::load<Dim>(vel, n, static_cast<Index>(i));
         const Real v2 = norm2(v);
         const Real f = tc.factor(sqrt(v2), dudt[i], step, rho[i]);
@@ -168,7 +168,7 @@ void Solver<Dim, Kernel, B>::keep_pressure(double cs_before) {
   const physics::TaitEOS from = physics::TaitEOS::make(Real(p_.rho0), Real(cs_before), Real(p_.gamma));
   const physics::TaitEOS to = physics::TaitEOS::make(Real(p_.rho0), Real(clk_.cs), Real(p_.gamma));
   Real* rho = fl_.rho.data();
-  B::parallel_for(fl_.n_active, [=](std::int64_t i) { rho[i] = to.density_keeping_pressure(rho[i], from); });
+  B::parallel_for(fl_.n_active, RIADA_LAMBDA(std::int64_t i) { rho[i] = to.density_keeping_pressure(rho[i], from); });
 }
 
 template <int Dim, class Kernel, backend::Backend B>
@@ -177,11 +177,11 @@ void Solver<Dim, Kernel, B>::density_filter() {
   const Real* rho = fl_.rho.data();
   const double n = fl_.n_active;
   const double mean =
-      B::reduce(fl_.n_active, 0.0, [=](std::int64_t i) { return double(rho[i]); }, [](double a, double b) { return a + b; }) /
+      B::reduce(fl_.n_active, 0.0, RIADA_LAMBDA(std::int64_t i) { return double(rho[i]); }, [](double a, double b) { return a + b; }) /
       n;
   const double var = B::reduce(
                          fl_.n_active, 0.0,
-                         [=](std::int64_t i) {
+                         RIADA_LAMBDA(std::int64_t i) {
                            const double d = rho[i] - mean;
                            return d * d;
                          },
@@ -189,7 +189,7 @@ void Solver<Dim, Kernel, B>::density_filter() {
                      n;
   const physics::SigmaClip clip = physics::SigmaClip::make(mean, std::sqrt(var), p_.sigma_k);
   Real* r = fl_.rho.data();
-  B::parallel_for(fl_.n_active, [=](std::int64_t i) { r[i] = clip.apply(r[i]); });
+  B::parallel_for(fl_.n_active, RIADA_LAMBDA(std::int64_t i) { r[i] = clip.apply(r[i]); });
 }
 
 template <int Dim, class Kernel, backend::Backend B>
@@ -200,7 +200,7 @@ void Solver<Dim, Kernel, B>::scan_state() {
   const Index n = fl_.n, na = fl_.n_active;
   const solver::Sums s = B::reduce(
       n, solver::Sums{},
-      [=](std::int64_t i) {
+      RIADA_LAMBDA(std::int64_t i) {
         double v2 = 0.0, r2 = 0.0;
         for (int d = 0; d < Dim; ++d) {
           v2 += double(vel[d * n + i]) * vel[d * n + i];

@@ -7,8 +7,10 @@
 
 #if defined(__CUDACC__)
 #define RIADA_HD __host__ __device__ inline
+#define RIADA_LAMBDA [=] __host__ __device__  // a loop body any backend can launch (needs --extended-lambda)
 #else
 #define RIADA_HD inline
+#define RIADA_LAMBDA [=]  // a loop body any backend can launch: captures views by value
 #endif
 
 namespace riada {

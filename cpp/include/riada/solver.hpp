@@ -38,10 +38,10 @@ class Solver {
   template <class T>
   using Buf = typename B::template Buffer<T>;
 
-  // Arrays are SoA blocks (component d of particle i at d*n + i); rho may be empty
+  // Host arrays, SoA blocks (component d of particle i at d*n + i); rho may be empty
   // (rho0 everywhere). Throws std::invalid_argument on bad input.
-  Solver(const SolverParams& p, Buf<Real> fluid_pos, Buf<Real> fluid_vel, Buf<Real> fluid_rho, Buf<Real> wall_pos,
-         Buf<Real> wall_normal);
+  Solver(const SolverParams& p, std::vector<Real> fluid_pos, std::vector<Real> fluid_vel,
+         std::vector<Real> fluid_rho, std::vector<Real> wall_pos, std::vector<Real> wall_normal);
 
   Status step(std::int64_t n);                           // n full time steps
   Status advance(double t_end, std::int64_t max_steps);  // up to t_end (lands on it)
@@ -83,7 +83,7 @@ class Solver {
   // of positions and of unit normals into the fluid (the wall-load bins). Call before
   // set_probes: wall probes then read the dummies' p_w. Throws if one lies outside the
   // domain box, or if the wall model has no dummies.
-  void set_dummy_walls(Buf<Real> pos, Buf<Real> normal);
+  void set_dummy_walls(std::vector<Real> pos, std::vector<Real> normal);
   Boundary boundary() const { return p_.boundary; }
   Index n_dummy() const { return bd_.nd; }
   const Real* dummy_pos() const { return bd_.dpos.data(); }
@@ -131,7 +131,7 @@ class Solver {
   neighbors::CellGrid<Dim> grid_;
   solver::FluidStore<Dim, B> fl_;
   solver::BoundaryStore<Dim, B> bd_;
-  solver::Probes<Dim> probes_;
+  solver::Probes<Dim, B> probes_;
   solver::Clock clk_;
   std::int64_t nonfinite_ = 0;
   double alpha_max_ = 0.0;  // largest alpha of the current stage

@@ -6,6 +6,8 @@
 //   exclusive_scan(counts, n)              in place, returns the total
 //   counting_sort(key, n, nbins, bin_start, perm, slot, tie)   by cell, ties by id
 //   gather(in, perm, n, out), fill(p, n, v), copy(in, n, out)
+//   upload(std::vector&&), download(buffer), load(p, i)   host data in and out, at
+//                                          set-up and output times only
 //   gather_rates(rates, n, walk)           the fluid gather pass: how the backend walks
 //                                          the pairs of interactions/fluid_rates.hpp
 //   Walk                                   how a run of sorted candidates is scanned
@@ -19,6 +21,7 @@
 
 #include <concepts>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "riada/config.hpp"
@@ -47,6 +50,9 @@ concept Backend = requires(Index* idx, const Index* cidx, Real* r, const Real* c
   B::gather(cr, cidx, Index(0), r);
   B::fill(r, n, Real(0));
   B::copy(cr, n, r);
+  { B::upload(std::vector<Real>{}) } -> std::same_as<typename B::template Buffer<Real>>;
+  { B::download(std::declval<const typename B::template Buffer<Real>&>()) } -> std::same_as<std::vector<Real>>;
+  { B::load(cr, n) } -> std::same_as<Real>;
 };
 
 }  // namespace riada::backend

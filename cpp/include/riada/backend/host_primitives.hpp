@@ -91,6 +91,21 @@ struct HostPrimitives {
   static void copy(const T* in, std::int64_t n, T* out) {
     std::copy(in, in + n, out);
   }
+
+  // Host data in and out of the backend's memory (set-up, output and checkpoint
+  // times only: nothing in the step loop). Host memory is the backend's: no copies.
+  template <class T>
+  static Buffer<T> upload(std::vector<T>&& host) {
+    return std::move(host);
+  }
+  template <class T>
+  static std::vector<T> download(const Buffer<T>& buf) {
+    return buf;
+  }
+  template <class T>
+  static T load(const T* p, std::int64_t i) {  // one value, for messages and launch sizes
+    return p[i];
+  }
 };
 
 }  // namespace riada::backend

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "riada/backend/serial.hpp"
 #include "riada/config.hpp"
 #include "riada/neighbors/cell_grid.hpp"
 #include "riada/particles/fields.hpp"
@@ -20,12 +21,13 @@
 
 namespace riada::solver {
 
-// Fixed particles sorted by cell: pos and normal (Dim blocks of n) are permuted in
-// place; cell_start gets the cell runs and nrm the quantized normals. Throws if one
-// lies outside the domain box (`what` names them).
-template <int Dim, class B, class RealBuf, class IndexBuf, class NrmBuf>
-void sort_fixed(const neighbors::CellGrid<Dim>& grid, const char* what, RealBuf& pos, RealBuf& normal,
-                IndexBuf& cell_start, NrmBuf& nrm) {
+// Fixed particles sorted by cell, on the host (once, at set-up): pos and normal (Dim
+// blocks of n) are permuted in place; cell_start gets the cell runs and nrm the
+// quantized normals. Throws if one lies outside the domain box (`what` names them).
+template <int Dim>
+void sort_fixed(const neighbors::CellGrid<Dim>& grid, const char* what, std::vector<Real>& pos,
+                std::vector<Real>& normal, std::vector<Index>& cell_start, std::vector<std::int8_t>& nrm) {
+  using H = backend::Serial;
   const Index n = static_cast<Index>(pos.size() / Dim);
   std::vector<Index> key(n), perm(n), slot(n);
   for (Index i = 0; i < n; ++i) {
@@ -43,10 +45,10 @@ void sort_fixed(const neighbors::CellGrid<Dim>& grid, const char* what, RealBuf&
   if (n > 0) {
     std::vector<Index> id(n);
     for (Index i = 0; i < n; ++i) id[i] = i;
-    B::counting_sort(key.data(), n, grid.ncells + 1, cell_start.data(), perm.data(), slot.data(), id.data());
+    H::counting_sort(key.data(), n, grid.ncells + 1, cell_start.data(), perm.data(), slot.data(), id.data());
     std::vector<Real> tmp(n);
-    permute<B>(pos, perm.data(), n, tmp.data());
-    permute<B>(normal, perm.data(), n, tmp.data());
+    permute<H>(pos, perm.data(), n, tmp.data());
+    permute<H>(normal, perm.data(), n, tmp.data());
   }
   nrm.resize(normal.size());
   for (std::size_t k = 0; k < normal.size(); ++k) nrm[k] = particles::quantize_normal(normal[k]);
@@ -68,15 +70,25 @@ struct BoundaryStore {
   Buf<std::int8_t> dnrm;
   Buf<Index> dcell_start;
 
-  void set_walls(const neighbors::CellGrid<Dim>& grid, Buf<Real> pos, Buf<Real> normal) {
-    sort_fixed<Dim, B>(grid, "wall", pos, normal, wcell_start, wnrm);
+  // host arrays in: sorted on the host, then moved to the backend's memory
+  void set_walls(const neighbors::CellGrid<Dim>& grid, std::vector<Real> pos, std::vector<Real> normal) {
+    std::vector<Index> start;
+    std::vector<std::int8_t> nrm;
+    sort_fixed<Dim>(grid, "wall", pos, normal, start, nrm);
     nb = static_cast<Index>(pos.size() / Dim);
-    wpos = std::move(pos);
+    wpos = B::upload(std::move(pos));
+    wnrm = B::upload(std::move(nrm));
+    wcell_start = B::upload(std::move(start));
   }
-  void set_dummies(const neighbors::CellGrid<Dim>& grid, Buf<Real> pos, Buf<Real> normal, double rho0) {
-    sort_fixed<Dim, B>(grid, "dummy wall", pos, normal, dcell_start, dnrm);
+  void set_dummies(const neighbors::CellGrid<Dim>& grid, std::vector<Real> pos, std::vector<Real> normal,
+                   double rho0) {
+    std::vector<Index> start;
+    std::vector<std::int8_t> nrm;
+    sort_fixed<Dim>(grid, "dummy wall", pos, normal, start, nrm);
     nd = static_cast<Index>(pos.size() / Dim);
-    dpos = std::move(pos);
+    dpos = B::upload(std::move(pos));
+    dnrm = B::upload(std::move(nrm));
+    dcell_start = B::upload(std::move(start));
     dp_w.assign(nd, Real(0));
     drho_w.assign(nd, Real(rho0));
   }
@@ -84,10 +96,12 @@ struct BoundaryStore {
   particles::BoundaryView<Dim> walls() const { return {wpos.data(), wnrm.data(), nb}; }
   particles::BoundaryView<Dim> dummies() const { return {dpos.data(), dnrm.data(), nd}; }
 
-  // unit normals as the engine uses them (decoded from bytes)
+  // unit normals as the engine uses them (decoded from bytes), on the host
   std::vector<Real> wall_normal() const {
-    const particles::BoundaryView<Dim> wall = walls();
-    std::vector<Real> out(wnrm.size());
+    const std::vector<Real> pos = B::download(wpos);
+    const std::vector<std::int8_t> nrm = B::download(wnrm);
+    const particles::BoundaryView<Dim> wall{pos.data(), nrm.data(), nb};
+    std::vector<Real> out(nrm.size());
     for (Index i = 0; i < nb; ++i) particles::store<Dim>(out.data(), nb, i, wall.nrm(i));
     return out;
   }

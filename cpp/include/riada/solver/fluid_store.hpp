@@ -23,7 +23,7 @@ void permute(Buf& field, const Index* perm, Index n, T* tmp) {
   for (std::size_t d = 0; d < blocks; ++d) {
     T* f = field.data() + d * n;
     B::gather(f, perm, n, tmp);
-    B::parallel_for(n, [=](std::int64_t i) { f[i] = tmp[i]; });
+    B::parallel_for(n, RIADA_LAMBDA(std::int64_t i) { f[i] = tmp[i]; });
   }
 }
 
@@ -40,14 +40,15 @@ struct FluidStore {
   Buf<std::uint8_t> behind;        // by sorted index, set by the wall-side check
   Buf<std::uint8_t> crossed_ever;  // by particle id
 
-  // rho may be empty (rho0 everywhere)
-  void init(Buf<Real> p, Buf<Real> v, Buf<Real> r, double rho_0, Index ncells) {
+  // host arrays in (SoA blocks); rho may be empty (rho0 everywhere)
+  void init(std::vector<Real> p, std::vector<Real> v, std::vector<Real> r, double rho_0, Index ncells) {
     n = static_cast<Index>(p.size() / Dim);
-    pos = std::move(p);
-    vel = std::move(v);
-    rho = r.empty() ? Buf<Real>(n, static_cast<Real>(rho_0)) : std::move(r);
+    pos = B::upload(std::move(p));
+    vel = B::upload(std::move(v));
+    rho = r.empty() ? Buf<Real>(n, static_cast<Real>(rho_0)) : B::upload(std::move(r));
     id.resize(n);
-    for (Index i = 0; i < n; ++i) id[i] = i;
+    Index* ids = id.data();
+    B::parallel_for(n, RIADA_LAMBDA(std::int64_t i) { ids[i] = static_cast<Index>(i); });
     pos0.resize(pos.size());
     vel0.resize(vel.size());
     rho0.resize(n);
@@ -62,6 +63,13 @@ struct FluidStore {
     cell_start.resize(static_cast<std::size_t>(ncells) + 2);
     behind.assign(n, 0);
     crossed_ever.assign(n, 0);
+  }
+
+  // position of particle i, read to the host (messages)
+  Vec<Dim> host_r(const Buf<Real>& field, Index i) const {
+    Vec<Dim> r;
+    for (int d = 0; d < Dim; ++d) r[d] = B::load(field.data(), static_cast<std::int64_t>(d) * n + i);
+    return r;
   }
 
   // allocated when a model first needs them; vorticity starts at 0 (a fluid at rest)
@@ -79,7 +87,7 @@ struct FluidStore {
     const Real* p = pos.data();
     const Index m = n;
     Index* k = key.data();
-    B::parallel_for(m, [=](std::int64_t i) { k[i] = g.key(particles::load<Dim>(p, m, static_cast<Index>(i))); });
+    B::parallel_for(m, RIADA_LAMBDA(std::int64_t i) { k[i] = g.key(particles::load<Dim>(p, m, static_cast<Index>(i))); });
     B::counting_sort(key.data(), n, grid.ncells + 1, cell_start.data(), perm.data(), slot.data(), id.data());
     // scratch: drdt (the rates are dead at a sort: consumed by the stage update, or
     // recomputed by the next gather) and slot (dead once the sort is done)
@@ -93,7 +101,7 @@ struct FluidStore {
     permute<B>(rho0, pm, n, tmp);
     permute<B>(id, pm, n, slot.data());
     permute<B>(vort, pm, n, tmp);
-    n_active = cell_start[grid.ncells];
+    n_active = B::load(cell_start.data(), grid.ncells);  // the out-of-box bin starts here
   }
 
   void save_base() {

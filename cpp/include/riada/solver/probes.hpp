@@ -17,8 +17,11 @@
 
 namespace riada::solver {
 
-template <int Dim>
+template <int Dim, class B>
 class Probes {
+  template <class T>
+  using Buf = typename B::template Buffer<T>;
+
  public:
   std::size_t size() const { return n_; }
 
@@ -73,8 +76,13 @@ class Probes {
       patch_area_[j] = dummies ? double(np) : double(np) * std::pow(wall_spacing[j], Dim - 1);  // dummies: a mean
     }
     patch_start_[k] = static_cast<Index>(patch_wall_.size());
-    kind_ = std::move(kinds);
-    pts_ = std::move(points);
+    // what values() reads goes to the backend's memory
+    kind_ = B::upload(std::move(kinds));
+    pts_ = B::upload(std::move(points));
+    d_start_ = B::upload(std::vector<Index>(patch_start_));
+    d_wall_ = B::upload(std::vector<Index>(patch_wall_));
+    d_nrm_ = B::upload(std::vector<Real>(patch_nrm_));
+    d_area_ = B::upload(std::vector<double>(patch_area_));
     n_ = k;
     interval_ = interval;
     S_min_ = S_min;
@@ -99,47 +107,59 @@ class Probes {
     return s;
   }
 
-  // p at every probe; ctx: solver/context.hpp of the current state (cell runs fresh)
+  // p at every probe, one probe per backend thread; ctx: solver/context.hpp of the
+  // current state (cell runs fresh)
   template <class Ctx>
   std::vector<double> values(const Ctx& ctx) const {
     const auto pr = ctx.pressure_probe();
     const auto wp = ctx.wall_patch_load();
     const auto dw = ctx.dummy_pressure();  // dummy walls: a patch reads its mean p_w
-    std::vector<double> out(n_);
+    Buf<double> out(n_);
+    double* o = out.data();
     const Index k = static_cast<Index>(n_);
-    for (Index j = 0; j < k; ++j) {
-      const std::size_t J = j;
-      if (kind_[J] == 1) {
+    const int* kind = kind_.data();
+    const Real *pts = pts_.data(), *pnrm = d_nrm_.data();
+    const Index *start = d_start_.data(), *wall = d_wall_.data();
+    const double* area = d_area_.data();
+    const double S_min = S_min_;
+    const bool dummies = dummies_;
+    B::parallel_for(k, RIADA_LAMBDA(std::int64_t jj) {
+      const Index j = static_cast<Index>(jj);
+      if (kind[j] == 1) {
         Vec<Dim> n;
-        for (int d = 0; d < Dim; ++d) n[d] = patch_nrm_[J * Dim + static_cast<std::size_t>(d)];
+        for (int d = 0; d < Dim; ++d) n[d] = pnrm[static_cast<std::size_t>(j) * Dim + static_cast<std::size_t>(d)];
         double F = 0.0;
-        for (Index i = patch_start_[J]; i < patch_start_[J + 1]; ++i)
-          F += dummies_ ? double(dw.pressure(patch_wall_[i])) : wp(patch_wall_[i], n);
-        out[J] = F / patch_area_[J];
-        continue;
+        for (Index i = start[j]; i < start[j + 1]; ++i) F += dummies ? double(dw.pressure(wall[i])) : wp(wall[i], n);
+        o[j] = F / area[j];
+        return;
       }
       double p = 0.0, S = 0.0;
-      pr(particles::load<Dim>(pts_.data(), k, j), p, S);
-      out[J] = S >= S_min_ ? p : 0.0;
-    }
-    return out;
+      pr(particles::load<Dim>(pts, k, j), p, S);
+      o[j] = S >= S_min ? p : 0.0;
+    });
+    return B::download(out);
   }
 
-  std::size_t bytes() const { return patch_wall_.capacity() * sizeof(Index); }
+  std::size_t bytes() const { return (patch_wall_.capacity() + d_wall_.capacity()) * sizeof(Index); }
 
  private:
   static void require(bool ok, const std::string& what) {
     if (!ok) throw std::invalid_argument(what);
   }
-  std::vector<Real> pts_;
+  Buf<Real> pts_;
   std::size_t n_ = 0;
   double interval_ = 0.0, next_ = 0.0, S_min_ = 0.0;
   bool dummies_ = false;
   std::vector<double> samples_;
-  std::vector<int> kind_;
-  std::vector<Index> patch_start_, patch_wall_;  // wall probes: their wall particles (CSR, sorted wall index)
-  std::vector<Real> patch_nrm_;                  // wall probes: unit normal into the fluid (Dim per probe)
-  std::vector<double> patch_area_;               // wall probes: N_patch s^(Dim-1) (m^2; m in 2D)
+  Buf<int> kind_;
+  // wall probes, built on the host: their wall particles (CSR, sorted wall index), unit
+  // normal into the fluid (Dim per probe), N_patch s^(Dim-1) (m^2; m in 2D)
+  std::vector<Index> patch_start_, patch_wall_;
+  std::vector<Real> patch_nrm_;
+  std::vector<double> patch_area_;
+  Buf<Index> d_start_, d_wall_;  // the same in the backend's memory
+  Buf<Real> d_nrm_;
+  Buf<double> d_area_;
 };
 
 }  // namespace riada::solver
