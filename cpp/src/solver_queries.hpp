@@ -1,5 +1,5 @@
-// Part of cpp/src/solver.cpp (one translation unit, which instantiates the Solver
-// variants): what the solver answers about a state without stepping it: rates (tests),
+// Part of the solver's definitions (instantiated by cpp/src/solver.cpp, and for the
+// device by cpp/src/cuda/solver_cuda.cu): what the solver answers about a state without stepping it: rates (tests),
 // diagnostics, probes, pair counts, pressures.
 #pragma once
 
@@ -68,7 +68,7 @@ std::int64_t Solver<Dim, Kernel, B>::count_pairs() {
                                                           [&](Index, const Vec<Dim>&, Real) { ++cnt; });
         return cnt;
       },
-      [](std::int64_t x, std::int64_t y) { return x + y; });
+      RIADA_LAMBDA(std::int64_t x, std::int64_t y) { return x + y; });
 }
 
 template <int Dim, class Kernel, backend::Backend B>

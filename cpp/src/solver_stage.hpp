@@ -1,5 +1,5 @@
-// Part of cpp/src/solver.cpp (one translation unit, which instantiates the Solver
-// variants): the pieces of one RK stage and of the end of a step: the stage fields,
+// Part of the solver's definitions (instantiated by cpp/src/solver.cpp, and for the
+// device by cpp/src/cuda/solver_cuda.cu): the pieces of one RK stage and of the end of a step: the stage fields,
 // the gather pass, the stage update, shifting, U_corr, the density filter, the state scan.
 #pragma once
 
@@ -29,7 +29,7 @@ void Solver<Dim, Kernel, B>::compute_stage_fields() {
           al[i] = law.alpha(w[i]);
           return double(al[i]);
         },
-        [](double x, double y) { return x > y ? x : y; });
+        RIADA_LAMBDA(double x, double y) { return x > y ? x : y; });
   }
 }
 
@@ -160,7 +160,7 @@ void Solver<Dim, Kernel, B>::apply_correction(double dt) {
         particles::store<Dim>(vel, n, static_cast<Index>(i), v);
         return 0.5 * m * (double(norm2(v)) - double(v2));
       },
-      [](double x, double y) { return x + y; });
+      RIADA_LAMBDA(double x, double y) { return x + y; });
 }
 
 template <int Dim, class Kernel, backend::Backend B>
@@ -177,7 +177,7 @@ void Solver<Dim, Kernel, B>::density_filter() {
   const Real* rho = fl_.rho.data();
   const double n = fl_.n_active;
   const double mean =
-      B::reduce(fl_.n_active, 0.0, RIADA_LAMBDA(std::int64_t i) { return double(rho[i]); }, [](double a, double b) { return a + b; }) /
+      B::reduce(fl_.n_active, 0.0, RIADA_LAMBDA(std::int64_t i) { return double(rho[i]); }, RIADA_LAMBDA(double a, double b) { return a + b; }) /
       n;
   const double var = B::reduce(
                          fl_.n_active, 0.0,
@@ -185,7 +185,7 @@ void Solver<Dim, Kernel, B>::density_filter() {
                            const double d = rho[i] - mean;
                            return d * d;
                          },
-                         [](double a, double b) { return a + b; }) /
+                         RIADA_LAMBDA(double a, double b) { return a + b; }) /
                      n;
   const physics::SigmaClip clip = physics::SigmaClip::make(mean, std::sqrt(var), p_.sigma_k);
   Real* r = fl_.rho.data();
@@ -209,7 +209,7 @@ void Solver<Dim, Kernel, B>::scan_state() {
         const bool bad = !std::isfinite(v2) || !std::isfinite(r2) || !std::isfinite(rho[i]) || rho[i] <= Real(0);
         return solver::Sums{(bad || i >= na) ? 0.0 : v2, bad ? 1.0 : 0.0};
       },
-      [](solver::Sums a, solver::Sums b) { return solver::Sums{a.a > b.a ? a.a : b.a, a.b + b.b}; });
+      RIADA_LAMBDA(solver::Sums a, solver::Sums b) { return solver::Sums{a.a > b.a ? a.a : b.a, a.b + b.b}; });
   clk_.max_v = std::sqrt(s.a);
   nonfinite_ = static_cast<std::int64_t>(s.b);
   clk_.cs = integrators::sound_speed(clk_.max_v, p_.cs_factor, p_.cs_min);

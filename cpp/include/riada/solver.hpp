@@ -106,7 +106,8 @@ class Solver {
   // they asked for is the one that ran (the two may agree bit for bit on some CPUs).
   std::array<std::int64_t, 2> gather_passes() const { return gather_passes_; }
 
- private:
+ // The pieces of a step. Not for callers, but public: nvcc does not allow a device
+  // lambda (RIADA_LAMBDA) inside a private or protected member function.
   using Ctx = solver::Context<Dim, Kernel, typename B::Walk>;
   Ctx context() { return Ctx::make(p_, grid_, fl_, bd_, clk_.cs, clk_.mass); }
   bool dummy_walls() const { return p_.boundary != Boundary::lennard_jones; }  // a model with dummies
@@ -127,6 +128,7 @@ class Solver {
   Status restore_last_good(double dt, double delta_e_before);
   Status step_once(double dt_cap);
 
+ private:
   SolverParams p_;
   neighbors::CellGrid<Dim> grid_;
   solver::FluidStore<Dim, B> fl_;

@@ -60,10 +60,10 @@ void measure(Diagnostics& d, const Ctx& ctx, FluidStore<Dim, B>& fl, Index n_bou
         }
         return Sums{0.5 * m * v2, -m * gr};
       },
-      [](Sums a, Sums b) { return Sums{a.a + b.a, a.b + b.b}; });
+      RIADA_LAMBDA(Sums a, Sums b) { return Sums{a.a + b.a, a.b + b.b}; });
   const Sums r = B::reduce(
       na, Sums{}, RIADA_LAMBDA(std::int64_t i) { return Sums{double(rho[i]), double(rho[i]) * rho[i]}; },
-      [](Sums a, Sums b) { return Sums{a.a + b.a, a.b + b.b}; });
+      RIADA_LAMBDA(Sums a, Sums b) { return Sums{a.a + b.a, a.b + b.b}; });
   d.t = clk.t;
   d.dt = clk.dt;
   d.cs = clk.cs;
@@ -79,16 +79,16 @@ void measure(Diagnostics& d, const Ctx& ctx, FluidStore<Dim, B>& fl, Index n_bou
   d.rho_std = std::sqrt(std::max(0.0, r.b / nact - d.rho_mean * d.rho_mean));
   const std::uint8_t *behind = fl.behind.data(), *ever = fl.crossed_ever.data();
   d.n_behind_wall = B::reduce(
-      na, Index(0), RIADA_LAMBDA(std::int64_t i) { return Index(behind[i]); }, [](Index x, Index y) { return x + y; });
+      na, Index(0), RIADA_LAMBDA(std::int64_t i) { return Index(behind[i]); }, RIADA_LAMBDA(Index x, Index y) { return x + y; });
   d.n_crossed_ever = B::reduce(
-      n, Index(0), RIADA_LAMBDA(std::int64_t i) { return Index(ever[i]); }, [](Index x, Index y) { return x + y; });
+      n, Index(0), RIADA_LAMBDA(std::int64_t i) { return Index(ever[i]); }, RIADA_LAMBDA(Index x, Index y) { return x + y; });
   d.e_injected = clk.delta_e;
   d.vort_mean = d.vort_max = 0.0;
   if (!fl.vort.empty()) {
     const Real* w = fl.vort.data();
     const Sums v = B::reduce(
         na, Sums{}, RIADA_LAMBDA(std::int64_t i) { return Sums{double(w[i]), double(w[i])}; },
-        [](Sums a, Sums b) { return Sums{a.a + b.a, a.b > b.b ? a.b : b.b}; });
+        RIADA_LAMBDA(Sums a, Sums b) { return Sums{a.a + b.a, a.b > b.b ? a.b : b.b}; });
     d.vort_mean = v.a / nact;
     d.vort_max = v.b;
   }
@@ -96,13 +96,13 @@ void measure(Diagnostics& d, const Ctx& ctx, FluidStore<Dim, B>& fl, Index n_bou
   const auto wl = ctx.wall_loads();
   const Loads loads = B::reduce(
       na, Loads{}, RIADA_LAMBDA(std::int64_t a) { return wl(static_cast<Index>(a)); },
-      [](const Loads& x, const Loads& y) { return x + y; });
+      RIADA_LAMBDA(const Loads& x, const Loads& y) { return x + y; });
   for (int k = 0; k < 6; ++k) d.wall_load[k] = k < 2 * Dim ? loads.f[k] : 0.0;
   if (dummy_walls) {
     const auto dl = ctx.dummy_wall_loads();
     const Loads dload = B::reduce(
         na, Loads{}, RIADA_LAMBDA(std::int64_t a) { return dl(static_cast<Index>(a)); },
-        [](const Loads& x, const Loads& y) { return x + y; });
+        RIADA_LAMBDA(const Loads& x, const Loads& y) { return x + y; });
     for (int k = 0; k < 2 * Dim; ++k) d.wall_load[k] += dload.f[k];
   }
 }

@@ -34,8 +34,8 @@ class Probes {
     const std::size_t k = points.size() / Dim;
     if (kinds.empty()) kinds.assign(k, 0);
     require(kinds.size() == k, "probe kinds: one per probe");
-    const bool any_wall = std::any_of(kinds.begin(), kinds.end(), [](int x) { return x == 1; });
-    require(std::all_of(kinds.begin(), kinds.end(), [](int x) { return x == 0 || x == 1; }), "probe kind must be 0 or 1");
+    const bool any_wall = std::any_of(kinds.begin(), kinds.end(), RIADA_LAMBDA(int x) { return x == 1; });
+    require(std::all_of(kinds.begin(), kinds.end(), RIADA_LAMBDA(int x) { return x == 0 || x == 1; }), "probe kind must be 0 or 1");
     require(!any_wall || (radius.size() == k && wall_spacing.size() == k), "wall probes need a radius and a wall spacing each");
     require(normals.empty() || normals.size() == k * Dim, "probe normals: dim components per probe");
     // wall patches: the face of the nearest wall particle, within radius in that face;
