@@ -3,6 +3,11 @@
 // diagnostics, probes, pair counts, pressures.
 #pragma once
 
+#include <vector>
+
+#include "riada/physics/eos.hpp"
+#include "riada/solver.hpp"
+
 namespace riada {
 
 template <int Dim, class Kernel, backend::Backend B>
@@ -79,6 +84,23 @@ std::vector<Real> Solver<Dim, Kernel, B>::pressure() const {
   Real* out = p.data();
   B::parallel_for(fl_.n, RIADA_LAMBDA(std::int64_t i) { out[i] = eos.pressure(rho[i]); });
   return B::download(p);
+}
+
+template <int Dim, class Kernel, backend::Backend B>
+typename Solver<Dim, Kernel, B>::HostState Solver<Dim, Kernel, B>::host_state() const {
+  const std::vector<Real> pos = B::download(fl_.pos), vel = B::download(fl_.vel), rho = B::download(fl_.rho);
+  const std::vector<Index> id = B::download(fl_.id);
+  const std::size_t n = fl_.n;
+  HostState h{std::vector<Real>(pos.size()), std::vector<Real>(vel.size()), std::vector<Real>(n)};
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t k = id[i];
+    for (std::size_t d = 0; d < static_cast<std::size_t>(Dim); ++d) {
+      h.pos[d * n + k] = pos[d * n + i];
+      h.vel[d * n + k] = vel[d * n + i];
+    }
+    h.rho[k] = rho[i];
+  }
+  return h;
 }
 
 }  // namespace riada

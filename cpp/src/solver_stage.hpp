@@ -3,6 +3,15 @@
 // the gather pass, the stage update, shifting, U_corr, the density filter, the state scan.
 #pragma once
 
+#include <cmath>
+
+#include "riada/integrators/time_step.hpp"
+#include "riada/integrators/tvd_rk3_shu_osher1988.hpp"
+#include "riada/physics/eos.hpp"
+#include "riada/physics/momentum.hpp"
+#include "riada/physics/thermo_correction.hpp"
+#include "riada/solver.hpp"
+
 namespace riada {
 
 template <int Dim, class Kernel, backend::Backend B>

@@ -94,6 +94,12 @@ class Solver {
   const Real* wall_pos() const { return bd_.wpos.data(); }
   std::vector<Real> wall_normal() const { return bd_.wall_normal(); }
   std::vector<Real> pressure() const;  // Tait EOS at the current cs
+  // positions, velocities (Dim blocks) and densities in particle-id order, on the host
+  // (whatever memory the backend keeps them in)
+  struct HostState {
+    std::vector<Real> pos, vel, rho;
+  };
+  HostState host_state() const;
   std::size_t bytes_allocated() const { return fl_.bytes() + bd_.bytes() + probes_.bytes(); }
   const neighbors::CellGrid<Dim>& grid() const { return grid_; }
   double time() const { return clk_.t; }

@@ -107,7 +107,7 @@ struct BoundaryStore {
   }
 
   std::size_t bytes() const {
-    auto b = RIADA_LAMBDA(const auto& v) { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
+    auto b = [](const auto& v) { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
     return b(wpos) + b(wnrm) + b(wcell_start) + b(dpos) + b(dp_w) + b(drho_w) + b(dnrm) + b(dcell_start);
   }
 };

@@ -125,7 +125,7 @@ struct FluidStore {
   }
 
   std::size_t bytes() const {
-    auto b = RIADA_LAMBDA(const auto& v) { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
+    auto b = [](const auto& v) { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
     return b(pos) + b(vel) + b(rho) + b(pos0) + b(vel0) + b(rho0) + b(drdt) + b(dvdt) + b(drho) + b(dudt) +
            b(prho2) + b(omega2) + b(gradc) + b(vort) + b(alpha) + b(id) + b(key) + b(perm) + b(slot) +
            b(cell_start) + b(behind) + b(crossed_ever);
