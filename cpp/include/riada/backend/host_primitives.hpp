@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "riada/backend/bin_sort.hpp"
 #include "riada/config.hpp"
 
 namespace riada::backend {
@@ -60,20 +61,7 @@ struct HostPrimitives {
     });
     exclusive_scan(bin_start, static_cast<std::int64_t>(nbins) + 1);
     Exec::parallel_for(n, [&](std::int64_t i) { perm[bin_start[key[i]] + slot[i]] = static_cast<Index>(i); });
-    Exec::parallel_for_dynamic(nbins, [&](std::int64_t b) {
-      Index* first = perm + bin_start[b];
-      Index* last = perm + bin_start[b + 1];
-      for (Index* p = first + 1; p < last; ++p) {  // insertion sort: bins hold tens of particles
-        const Index v = *p;
-        const Index tv = tie[v];
-        Index* q = p;
-        while (q > first && tie[*(q - 1)] > tv) {
-          *q = *(q - 1);
-          --q;
-        }
-        *q = v;
-      }
-    });
+    Exec::parallel_for_dynamic(nbins, [&](std::int64_t b) { sort_bin_by_tie(perm + bin_start[b], perm + bin_start[b + 1], tie); });
   }
 
   // out[i] = in[perm[i]]

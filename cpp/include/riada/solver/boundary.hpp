@@ -72,23 +72,11 @@ struct BoundaryStore {
 
   // host arrays in: sorted on the host, then moved to the backend's memory
   void set_walls(const neighbors::CellGrid<Dim>& grid, std::vector<Real> pos, std::vector<Real> normal) {
-    std::vector<Index> start;
-    std::vector<std::int8_t> nrm;
-    sort_fixed<Dim>(grid, "wall", pos, normal, start, nrm);
-    nb = static_cast<Index>(pos.size() / Dim);
-    wpos = B::upload(std::move(pos));
-    wnrm = B::upload(std::move(nrm));
-    wcell_start = B::upload(std::move(start));
+    nb = sorted_upload(grid, "wall", std::move(pos), std::move(normal), wpos, wnrm, wcell_start);
   }
   void set_dummies(const neighbors::CellGrid<Dim>& grid, std::vector<Real> pos, std::vector<Real> normal,
                    double rho0) {
-    std::vector<Index> start;
-    std::vector<std::int8_t> nrm;
-    sort_fixed<Dim>(grid, "dummy wall", pos, normal, start, nrm);
-    nd = static_cast<Index>(pos.size() / Dim);
-    dpos = B::upload(std::move(pos));
-    dnrm = B::upload(std::move(nrm));
-    dcell_start = B::upload(std::move(start));
+    nd = sorted_upload(grid, "dummy wall", std::move(pos), std::move(normal), dpos, dnrm, dcell_start);
     dp_w.assign(nd, Real(0));
     drho_w.assign(nd, Real(rho0));
   }
@@ -104,6 +92,19 @@ struct BoundaryStore {
     std::vector<Real> out(nrm.size());
     for (Index i = 0; i < nb; ++i) particles::store<Dim>(out.data(), nb, i, wall.nrm(i));
     return out;
+  }
+
+  static Index sorted_upload(const neighbors::CellGrid<Dim>& grid, const char* what, std::vector<Real> pos,
+                             std::vector<Real> normal, Buf<Real>& out_pos, Buf<std::int8_t>& out_nrm,
+                             Buf<Index>& out_start) {
+    std::vector<Index> start;
+    std::vector<std::int8_t> nrm;
+    sort_fixed<Dim>(grid, what, pos, normal, start, nrm);
+    const Index n = static_cast<Index>(pos.size() / Dim);
+    out_pos = B::upload(std::move(pos));
+    out_nrm = B::upload(std::move(nrm));
+    out_start = B::upload(std::move(start));
+    return n;
   }
 
   std::size_t bytes() const {

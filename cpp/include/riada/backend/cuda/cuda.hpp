@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "riada/backend/bin_sort.hpp"
 #include "riada/backend/concept.hpp"
 #include "riada/backend/cuda/device_buffer.hpp"
 #include "riada/config.hpp"
@@ -98,20 +99,7 @@ struct Cuda {
     parallel_for(n, [=] __device__(std::int64_t i) { slot[i] = atomicAdd(bin_start + key[i], Index(1)); });
     exclusive_scan(bin_start, static_cast<std::int64_t>(nbins) + 1);
     parallel_for(n, [=] __device__(std::int64_t i) { perm[bin_start[key[i]] + slot[i]] = static_cast<Index>(i); });
-    parallel_for(nbins, [=] __device__(std::int64_t b) {
-      Index* first = perm + bin_start[b];
-      Index* last = perm + bin_start[b + 1];
-      for (Index* p = first + 1; p < last; ++p) {  // insertion sort: bins hold tens of particles
-        const Index v = *p;
-        const Index tv = tie[v];
-        Index* q = p;
-        while (q > first && tie[*(q - 1)] > tv) {
-          *q = *(q - 1);
-          --q;
-        }
-        *q = v;
-      }
-    });
+    parallel_for(nbins, [=] __device__(std::int64_t b) { sort_bin_by_tie(perm + bin_start[b], perm + bin_start[b + 1], tie); });
   }
 
   template <class T>
