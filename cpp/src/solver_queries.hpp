@@ -31,6 +31,7 @@ std::vector<double> Solver<Dim, Kernel, B>::probe_now() {
 
 template <int Dim, class Kernel, backend::Backend B>
 void Solver<Dim, Kernel, B>::evaluate_rates() {
+  ++version_;  // the wall-side check may mark new crossings
   sort_fluid();
   compute_stage_fields();
   gather_rates(true, false, true);
