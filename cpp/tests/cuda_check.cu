@@ -33,6 +33,9 @@
 #include "riada/physics/kernels.hpp"
 #include "riada/solver.hpp"
 
+// the CUDA solver comes compiled from cpp/src/cuda/solver_cuda.cu (linked with this file)
+extern template class riada::Solver<3, riada::physics::WendlandC2<3>, riada::backend::Cuda>;
+
 namespace {
 
 using namespace riada;
