@@ -1,6 +1,6 @@
 // Compile-only check: every formula header (RIADA_HD) and the gather functor build
-// under nvcc as device code. CI compiles this when nvcc is on the machine; the CUDA
-// backend proper is a later issue (DESIGN.md: one formula, one place).
+// under nvcc as device code, without any backend. CI compiles this when nvcc is on the
+// machine; the solver on the CUDA backend is cpp/src/cuda/solver_cuda.cu.
 #include "riada/config.hpp"
 #include "riada/integrators/time_step.hpp"
 #include "riada/integrators/tvd_rk3_shu_osher1988.hpp"

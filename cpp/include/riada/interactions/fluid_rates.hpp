@@ -205,7 +205,8 @@ struct FluidRates {
     for (int d = 0; d < Dim; ++d) acc[d] += fp * rab[d], D[d] += mF * rab[d];
   }
 
-  // Direct walk (device code; the reference for eval).
+  // Direct walk (device code, and the reference for the CPU vector walk of
+  // backend/cpu/gather.hpp).
   RIADA_HD void operator()(Index a) const {
     const Self A = self(a);
     const Features feat = features();
