@@ -1,6 +1,7 @@
-// nanobind module riada._core: the Solver variants, their parameters, zero-copy
-// views of the particle fields, and a small `testing` submodule that exposes the
-// pure formulas and the neighbour search to the Python test suite.
+// nanobind module riada._core: the Solver variants of every backend, their
+// parameters, the particle fields (zero-copy views on the host backends, copies on a
+// device backend), and a small `testing` submodule that exposes the pure formulas and
+// the neighbour search to the Python test suite.
 #include <nanobind/nanobind.h>
 #include <nanobind/ndarray.h>
 #include <nanobind/stl/optional.h>
@@ -9,6 +10,7 @@
 #include <nanobind/stl/vector.h>
 
 #include <optional>
+#include <type_traits>
 #include <string>
 #include <vector>
 
@@ -25,6 +27,9 @@
 #include "riada/physics/walls.hpp"
 #include "riada/solver.hpp"
 #include "riada/variants.hpp"
+#if defined(RIADA_HAVE_CUDA)
+#include "riada/solver_cuda.hpp"
+#endif
 
 #ifndef RIADA_TARGET  // set by CMakeLists.txt
 #define RIADA_TARGET "unknown"
@@ -40,10 +45,6 @@ using riada::Real;
 
 namespace {
 
-template <class T>
-using Array1 = nb::ndarray<nb::numpy, T, nb::ndim<1>>;
-template <class T>
-using Array2 = nb::ndarray<nb::numpy, T, nb::ndim<2>>;
 using InReal2 = nb::ndarray<const Real, nb::ndim<2>, nb::c_contig, nb::device::cpu>;
 using InReal1 = nb::ndarray<const Real, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
 using InD1 = nb::ndarray<const double, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
@@ -87,13 +88,31 @@ nb::dict diagnostics_dict(const riada::Diagnostics& d) {
   return r;
 }
 
+// n values of a field at p in the backend's memory, as a NumPy array of `shape`: a
+// writable view where that memory is the host's (the solver owns it), a read-only copy
+// where it is a device's (writes go through Solver.set_field).
+template <class Backend, class T>
+nb::object field_array(T* p, std::initializer_list<size_t> shape, nb::handle owner) {
+  size_t n = 1;
+  for (size_t k : shape) n *= k;
+  if constexpr (Backend::host_memory) {
+    return nb::cast(nb::ndarray<nb::numpy, T>(p, shape, owner));
+  } else {
+    using U = std::remove_const_t<T>;
+    auto* heap = new std::vector<U>(n);
+    Backend::fetch(p, static_cast<std::int64_t>(n), heap->data());
+    nb::capsule del(heap, [](void* q) noexcept { delete static_cast<std::vector<U>*>(q); });
+    return nb::cast(nb::ndarray<nb::numpy, const U>(heap->data(), shape, del));
+  }
+}
+
 template <int Dim, class Kernel, class Backend>
 void bind_solver(nb::module_& m, const char* name) {
   using S = riada::Solver<Dim, Kernel, Backend>;
   auto view2 = [](S& s, Real* p) {
-    return Array2<Real>(p, {static_cast<size_t>(Dim), static_cast<size_t>(s.n_fluid())}, nb::find(&s));
+    return field_array<Backend>(p, {static_cast<size_t>(Dim), static_cast<size_t>(s.n_fluid())}, nb::find(&s));
   };
-  auto view1 = [](S& s, Real* p) { return Array1<Real>(p, {static_cast<size_t>(s.n_fluid())}, nb::find(&s)); };
+  auto view1 = [](S& s, Real* p) { return field_array<Backend>(p, {static_cast<size_t>(s.n_fluid())}, nb::find(&s)); };
   nb::class_<S>(m, name)
       .def(
           "__init__",
@@ -106,6 +125,28 @@ void bind_solver(nb::module_& m, const char* name) {
           "params"_a, "pos"_a, "vel"_a, "rho"_a, "wall_pos"_a, "wall_normal"_a)
       .def_prop_ro_static("dim", [](nb::handle) { return Dim; })
       .def_prop_ro_static("kernel", [](nb::handle) { return std::string(Kernel::name); })
+      .def_prop_ro_static("host_memory", [](nb::handle) { return Backend::host_memory; },
+                          "True where the fields are zero-copy views (host backends), False where copies (device)")
+      .def(
+          "set_field",
+          [](S& s, const std::string& field, nb::ndarray<nb::c_contig, nb::device::cpu> a) {
+            // a field in the solver's current (cell-sorted) order, any backend's memory
+            const size_t n = static_cast<size_t>(s.n_fluid());
+            auto put = [&](auto* dst, size_t count, auto tag) {
+              using T = decltype(tag);
+              if (a.size() != count || a.dtype() != nb::dtype<T>())
+                throw std::invalid_argument("set_field('" + field + "'): expected " + std::to_string(count) +
+                                            " values of the field's dtype, got " + std::to_string(a.size()));
+              Backend::store(static_cast<const T*>(a.data()), static_cast<std::int64_t>(count), dst);
+            };
+            if (field == "pos") put(s.pos(), Dim * n, Real{});
+            else if (field == "vel") put(s.vel(), Dim * n, Real{});
+            else if (field == "rho") put(s.rho(), n, Real{});
+            else if (field == "crossed_ever") put(s.crossed_ever(), n, std::uint8_t{});
+            else if (field == "vorticity" && s.vorticity()) put(s.vorticity(), n, Real{});
+            else throw std::invalid_argument("set_field: no field '" + field + "' in this solver");
+          },
+          "field"_a, "values"_a, "write a field (pos, vel: (dim, n); rho, crossed_ever, vorticity: (n,)); call sync() after")
       .def("step", &S::step, "n"_a, nb::call_guard<nb::gil_scoped_release>())
       .def("advance", &S::advance, "t_end"_a, "max_steps"_a, nb::call_guard<nb::gil_scoped_release>())
       .def("evaluate_rates", &S::evaluate_rates, nb::call_guard<nb::gil_scoped_release>())
@@ -163,11 +204,11 @@ void bind_solver(nb::module_& m, const char* name) {
       .def_prop_ro("n_dummy", &S::n_dummy)
       .def_prop_ro("boundary", &S::boundary)
       .def("dummy_pos", [](S& s) {
-        return Array2<const Real>(s.dummy_pos(), {static_cast<size_t>(Dim), static_cast<size_t>(s.n_dummy())},
-                                  nb::find(&s));
+        return field_array<Backend>(s.dummy_pos(), {static_cast<size_t>(Dim), static_cast<size_t>(s.n_dummy())},
+                                    nb::find(&s));
       })
       .def("dummy_pressure", [](S& s) {
-        return Array1<const Real>(s.dummy_pressure(), {static_cast<size_t>(s.n_dummy())}, nb::find(&s));
+        return field_array<Backend>(s.dummy_pressure(), {static_cast<size_t>(s.n_dummy())}, nb::find(&s));
       })
       .def_prop_ro("n_probes", &S::n_probes)
       .def("probe_now", [](S& s) {
@@ -181,13 +222,13 @@ void bind_solver(nb::module_& m, const char* name) {
         const size_t rows = p.size() / cols;
         return to_numpy(std::move(p), {rows, cols});
       })
-      .def("id", [](S& s) { return Array1<Index>(s.id(), {static_cast<size_t>(s.n_fluid())}, nb::find(&s)); })
+      .def("id", [](S& s) { return field_array<Backend>(s.id(), {static_cast<size_t>(s.n_fluid())}, nb::find(&s)); })
       .def("crossed_ever", [](S& s) {
-        return Array1<std::uint8_t>(s.crossed_ever(), {static_cast<size_t>(s.n_fluid())}, nb::find(&s));
+        return field_array<Backend>(s.crossed_ever(), {static_cast<size_t>(s.n_fluid())}, nb::find(&s));
       })
       .def("wall_pos", [](S& s) {
-        return Array2<const Real>(s.wall_pos(), {static_cast<size_t>(Dim), static_cast<size_t>(s.n_boundary())},
-                                  nb::find(&s));
+        return field_array<Backend>(s.wall_pos(), {static_cast<size_t>(Dim), static_cast<size_t>(s.n_boundary())},
+                                    nb::find(&s));
       })
       .def("wall_normal", [](S& s) {
         return to_numpy(s.wall_normal(), {static_cast<size_t>(Dim), static_cast<size_t>(s.n_boundary())});
@@ -261,7 +302,7 @@ nb::ndarray<nb::numpy, Index> neighbor_pairs(InReal2 pos_in, std::vector<double>
 }  // namespace
 
 NB_MODULE(_core, m) {
-  m.doc() = "riada C++ core: WCSPH engine (OpenMP backend)";
+  m.doc() = "riada C++ core: WCSPH engine (one submodule of Solver classes per backend)";
   m.attr("real_dtype") = sizeof(Real) == 4 ? "float32" : "float64";
   // the build a result came from (run.json "build"): CPU target, widest vector ISA, compiler
   m.attr("target") = RIADA_TARGET;
@@ -344,7 +385,39 @@ NB_MODULE(_core, m) {
     backends.push_back(#NAME);                                              \
   }
   RIADA_FOR_EACH_BACKEND(RIADA_BIND_BACKEND)
+  RIADA_FOR_EACH_DEVICE_BACKEND(RIADA_BIND_BACKEND)
   m.attr("backends") = backends;
+
+  // the CUDA devices this process sees (riada info, run.json); empty without the backend,
+  // a driver or a GPU
+  m.def("cuda_devices", []() {
+    std::vector<nb::dict> out;
+#if defined(RIADA_HAVE_CUDA)
+    for (const auto& d : riada::backend::cuda_devices()) {
+      nb::dict r;
+      r["index"] = d.index;
+      r["name"] = d.name;
+      r["memory_total"] = d.memory_total;
+      r["memory_free"] = d.memory_free;
+      r["compute_capability"] = std::to_string(d.major) + "." + std::to_string(d.minor);
+      out.push_back(r);
+    }
+#endif
+    return out;
+  });
+  // why the CUDA backend cannot run here, "" where it can
+  m.def("cuda_unavailable", []() -> std::string {
+#if defined(RIADA_HAVE_CUDA)
+    return riada::backend::cuda_unavailable();
+#else
+    return "this build has no CUDA backend (built without nvcc, or with RIADA_CUDA=OFF)";
+#endif
+  });
+#if defined(RIADA_CUDA_ARCHS)
+  m.attr("cuda_archs") = RIADA_CUDA_ARCHS;
+#else
+  m.attr("cuda_archs") = "";
+#endif
 
   nb::module_ t = m.def_submodule("testing", "the engine's formulas exposed for the test suite");
   t.def("kernel_w", [](const std::string& k, int dim, InD1 r, double h) { return kernel_dispatch(k, dim, r, h, false); },

@@ -29,12 +29,12 @@
 #include "../src/solver_queries.hpp"
 #include "../src/solver_sequence.hpp"
 #include "../src/solver_stage.hpp"
-#include "riada/backend/cuda/cuda.hpp"
+#include "riada/backend/cuda/kernels.cuh"
 #include "riada/physics/kernels.hpp"
 #include "riada/solver.hpp"
+#include "riada/solver_cuda.hpp"
 
 // the CUDA solver comes compiled from cpp/src/cuda/solver_cuda.cu (linked with this file)
-extern template class riada::Solver<3, riada::physics::WendlandC2<3>, riada::backend::Cuda>;
 
 namespace {
 
@@ -192,22 +192,48 @@ int parity(SolverParams p) {
   return ok ? 0 : 1;
 }
 
+struct Speed {
+  double n = 0, evals_per_s = 0, pairs_per_s = 0, dt = 0, wall_10s = 0, bytes_per_particle = 0, device_bytes = 0;
+};
+
+// `steps` steps after a warm-up; pairs per second counts the fluid-fluid pairs within 2h
+// and the fluid-wall pairs within r0 of the start state, three stages a step
 template <class B>
-void speed(const char* name, SolverParams p, const Case& c, int steps) {
+Speed speed(const char* name, SolverParams p, const Case& c, int steps) {
+  std::size_t free0 = 0, free1 = 0, total = 0;
+  if constexpr (!B::host_memory) cudaMemGetInfo(&free0, &total);
   auto t0 = std::chrono::steady_clock::now();
   auto s = make<B>(p, c);
   const double setup = seconds_since(t0);
+  const double pairs = static_cast<double>(s.count_pairs());
   s.step(2);  // warm-up
+  if constexpr (!B::host_memory) cudaMemGetInfo(&free1, &total);
   const double t_before = s.time();
   t0 = std::chrono::steady_clock::now();
   s.step(steps);
+  if constexpr (!B::host_memory) cuda_check(cudaDeviceSynchronize(), "synchronize");
   const double wall = seconds_since(t0);
-  const Diagnostics& d = s.diagnostics();
   const double n = s.n_fluid(), sim = s.time() - t_before;
-  std::printf("%-7s n %8.0f + %8u walls  %5d steps  %7.3f s  steps/s %8.2f  force evals/s %.3e  mean dt %.3e s  "
-              "10 s would take %8.0f s  bytes/fluid particle %.0f  (set-up %.1f s)\n",
-              name, n, s.n_boundary(), steps, wall, steps / wall, 3 * n * steps / wall, sim / steps,
-              10.0 / sim * wall, double(s.bytes_allocated()) / n, setup);
+  Speed r;
+  r.n = n, r.evals_per_s = 3 * n * steps / wall, r.pairs_per_s = 3 * pairs * steps / wall, r.dt = sim / steps;
+  r.wall_10s = 10.0 / sim * wall, r.bytes_per_particle = double(s.bytes_allocated()) / n;
+  r.device_bytes = static_cast<double>(free0) - static_cast<double>(free1);
+  std::printf("%-7s n %8.0f + %8u walls  %5d steps  %7.3f s  (set-up %.1f s)\n", name, n, s.n_boundary(), steps, wall,
+              setup);
+  return r;
+}
+
+void table(double dp, const Speed& g, const Speed& c) {
+  std::printf("\n| H60 dp %g m, paper model + alpha_vor + U_corr | cuda | openmp | cuda/openmp |\n|---|---|---|---|\n", dp);
+  std::printf("| fluid particles | %.0f | %.0f | |\n", g.n, c.n);
+  std::printf("| force evaluations/s | %.3e | %.3e | %.1f |\n", g.evals_per_s, c.evals_per_s, g.evals_per_s / c.evals_per_s);
+  std::printf("| pair interactions/s | %.3e | %.3e | %.1f |\n", g.pairs_per_s, c.pairs_per_s, g.pairs_per_s / c.pairs_per_s);
+  std::printf("| time step (s) | %.3e | %.3e | |\n", g.dt, c.dt);
+  std::printf("| wall time for 10 s, extrapolated (s) | %.0f | %.0f | %.1f |\n", g.wall_10s, c.wall_10s,
+              c.wall_10s / g.wall_10s);
+  std::printf("| buffer bytes per fluid particle | %.0f | %.0f | |\n", g.bytes_per_particle, c.bytes_per_particle);
+  std::printf("| device memory per fluid particle (cudaMemGetInfo) | %.0f B = %.2f M particles/GB | | |\n",
+              g.device_bytes / g.n, g.device_bytes > 0 ? 1e3 * g.n / g.device_bytes : 0.0);
 }
 
 }  // namespace
@@ -233,7 +259,8 @@ int main(int argc, char** argv) {
   p.dp = argc > 2 ? std::atof(argv[2]) : 0.005;
   p.cs_min = 10.0, p.lj_r0 = p.dp - 1e-4;  // H60: the paper's cs_min
   const Case c = lobovsky(p, 0.6);
-  speed<backend::Cuda>("cuda", p, c, argc > 3 ? std::atoi(argv[3]) : 200);
-  speed<backend::OpenMP>("openmp", p, c, argc > 4 ? std::atoi(argv[4]) : 3);
+  const Speed g = speed<backend::Cuda>("cuda", p, c, argc > 3 ? std::atoi(argv[3]) : 200);
+  const Speed h = speed<backend::OpenMP>("openmp", p, c, argc > 4 ? std::atoi(argv[4]) : 3);
+  table(p.dp, g, h);
   return rc;
 }

@@ -39,11 +39,11 @@ def _load(case: Path, overrides):
         _fail(e)
 
 
-def _build(c, threads):
+def _build(c, threads, backend=None):
     from .simulation import Simulation
 
     try:
-        return Simulation.from_case(c, threads=threads)
+        return Simulation.from_case(c, threads=threads, backend=backend)
     except CaseError as e:
         _fail(e)
 
@@ -90,6 +90,8 @@ def run(case: Annotated[Path, typer.Argument(help="case file (TOML)")],
         t_end: Annotated[Optional[float], typer.Option("--t-end", help="simulated time to reach (s)")] = None,
         set_: SetOpt = None,
         threads: Annotated[Optional[int], typer.Option("--threads", min=1, help="OpenMP threads")] = None,
+        backend: Annotated[Optional[str], typer.Option(
+            "--backend", help="cpu or cuda (default: the case's run.backend, else cpu)")] = None,
         resume: Annotated[bool, typer.Option("--resume", help="continue from the run folder's last checkpoint")] = False):
     """Validate CASE, build its particles, run it and write the run folder."""
     c = _load(case, set_)
@@ -99,11 +101,13 @@ def run(case: Annotated[Path, typer.Argument(help="case file (TOML)")],
     if not resume and RunDir(folder).holds_a_run():
         _fail(f"{folder} already holds a run: pass --resume to continue it, or choose another --out "
               "(nothing was written)")
-    sim = _build(c, threads)
+    sim = _build(c, threads, backend)
     d = sim.diagnostics
     dummies = f" + {sim.n_dummy} dummy" if sim.n_dummy else ""
+    where = (f"{sim.device['name']} ({sim.bytes_allocated / 2**20:.0f} MiB of device memory)" if sim.device
+             else f"{sim.threads} threads" + (" (serial backend)" if sim.backend == "serial" else ""))
     out.print(f"riada {__version__}: {c.name} ({c.dim}D), {sim.n_fluid} fluid + {d.n_boundary} wall{dummies} particles, "
-              f"{sim.threads} threads -> {folder}", highlight=False)
+              f"{where} -> {folder}", highlight=False)
     if c.run.settle > 0 and not resume:
         out.print(f"settling for {c.run.settle:g} s (dynamic relaxation) before t = 0 ...", highlight=False)
     try:
@@ -271,8 +275,20 @@ def info():
     out.print(f"  real type   : {_core.real_dtype}")
     out.print(f"  compiled for: {_core.target} ({_core.simd} vectors), {_core.compiler}")
     omp = "" if _core.openmp else " (built without OpenMP: one thread)"
-    out.print(f"  backends    : {', '.join(_core.backends)}{omp}; cuda: not built")
+    out.print(f"  backends    : {', '.join(_core.backends)}{omp}", highlight=False)
     out.print(f"  processors  : {_core.num_procs()}, OpenMP max threads {_core.max_threads()}")
+    if "cuda" not in _core.backends:
+        out.print(f"  cuda        : {_core.cuda_unavailable()}", highlight=False)
+    else:
+        from .backends import devices
+
+        why = _core.cuda_unavailable()
+        out.print(f"  cuda        : compiled for sm_{_core.cuda_archs.replace(';', ', sm_')}"
+                  + (f"; {why}" if why else ""), highlight=False)
+        for dev in devices():
+            out.print(f"  device {dev['index']}    : {dev['name']}, {dev['memory_total'] / 2**30:.1f} GiB "
+                      f"({dev['memory_free'] / 2**30:.1f} free), compute capability {dev['compute_capability']}",
+                      highlight=False)
     first = getattr(_core, _core.backends[0])
     out.print(f"  variants    : {', '.join(n for n in dir(first) if n.startswith('Solver') and n[6:7].isdigit())}")
 

@@ -136,6 +136,7 @@ class Runner:
         info = {
             "case": self.case.name, "status": status, "message": message, "t": d.t, "t_end": self.t_end,
             "steps": d.steps, "build": build_info(self.sim.backend), "threads": self.sim.threads,
+            "device": self.sim.device, "bytes_allocated": self.sim.bytes_allocated,
             "particles": {"fluid": self.sim.n_fluid, "boundary": d.n_boundary},
             "wall_s": round(wall_s, 3),
             "this_segment": {"from_t": t0, "steps": steps, "wall_s": round(self.segment_wall, 3),

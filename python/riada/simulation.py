@@ -2,19 +2,18 @@
 
 Built from numpy arrays (fluid positions and velocities, wall particles and their
 normals) plus typed parameters. ``advance(t_end)`` and ``step(n)`` run the time loop
-in C++ with the GIL released; ``fields`` gives zero-copy views of the particle data;
-``diagnostics`` is refreshed after every call.
+in C++ with the GIL released; ``fields`` gives views of the particle data (zero-copy
+on the CPU backends, copies on a GPU); ``diagnostics`` is refreshed after every call.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, fields as dc_fields
 
-import os
-
 import numpy as np
 
 from . import _core
+from . import backends as _backends
 from .errors import SimulationError
 from .geometry import default_domain
 from .params import PhysicsParams
@@ -81,8 +80,9 @@ class Simulation:
     fluid_rho : (n,) initial densities (default rho0)
     domain : (lo, hi) of the box particles must stay in (default: `default_domain`)
     threads : OpenMP threads for this simulation's calls (default: all processors)
-    backend : the engine's backend, one of `riada._core.backends` ("openmp", or "serial":
-        one thread, the same bits); default: $RIADA_BACKEND, else "openmp"
+    backend : where the engine runs (riada.backends): "cpu" (the OpenMP backend, or
+        "serial": one thread, the same bits) or "cuda" (one NVIDIA GPU); default:
+        $RIADA_BACKEND, else "cpu". A backend that cannot run here raises BackendError.
     """
 
     def __init__(self, fluid_pos, wall_pos, wall_normal, params: PhysicsParams, fluid_vel=None, fluid_rho=None,
@@ -123,10 +123,7 @@ class Simulation:
         self.params = params
         self.dim = dim
         self.domain = (lo, hi)
-        backend = backend or os.environ.get("RIADA_BACKEND") or "openmp"
-        if backend not in _core.backends:
-            raise ValueError(f"backend {backend!r} is not in this build (it has {', '.join(_core.backends)})")
-        self.backend = backend
+        self.backend = backend = _backends.resolve(backend)
         cls = getattr(getattr(_core, backend), f"Solver{dim}D_{params.kernel}")
         self._solver = cls(
             params.to_core(dim, lo, hi),
@@ -145,16 +142,20 @@ class Simulation:
         self.case = None  # set by from_case
 
     @classmethod
-    def from_case(cls, case, threads: int | None = None) -> "Simulation":
+    def from_case(cls, case, threads: int | None = None, backend: str | None = None) -> "Simulation":
         """Build the particles of a `riada.case.Case` (see `riada.load_case`) and the
-        solver; `threads` overrides the case's run.threads."""
+        solver; `threads` and `backend` override the case's run.threads and run.backend."""
         from .case import CaseError, build_particles
 
+        try:  # a backend that cannot run here is refused before the particles are built
+            backend = _backends.resolve(backend or case.run.backend)
+        except _backends.BackendError as e:
+            raise CaseError(f"case {case.name!r}: run.backend: {e}") from None
         p = build_particles(case)
         try:
             sim = cls(p.fluid_pos, p.wall_pos, p.wall_normal, case.physics, fluid_vel=p.fluid_vel,
                       fluid_rho=p.fluid_rho, domain=p.domain, threads=threads or case.run.threads,
-                      dummy_pos=p.dummy_pos, dummy_normal=p.dummy_normal)
+                      dummy_pos=p.dummy_pos, dummy_normal=p.dummy_normal, backend=backend)
         except ValueError as e:
             raise CaseError(f"case {case.name!r}: {e}") from None
         sim.case = case
@@ -216,7 +217,7 @@ class Simulation:
             self.advance(self.time + duration)
         finally:
             self.update_params(damping=saved)
-        self._solver.vel()[:] = 0.0
+        self._solver.set_field("vel", np.zeros((self.dim, self.n_fluid), dtype=_REAL))
         self._solver.set_time(0.0)
         self._solver.set_steps(0)
         self._solver.sync()
@@ -252,8 +253,9 @@ class Simulation:
 
     @property
     def fields(self) -> dict[str, np.ndarray]:
-        """Views of the fluid fields in the engine's current (cell-sorted) order; valid
-        until the next advance()/step(). ``id`` maps each row to its original particle."""
+        """The fluid fields in the engine's current (cell-sorted) order; ``id`` maps each
+        row to its original particle. On the CPU backends they are views, valid until the
+        next advance()/step(); on a GPU, read-only copies."""
         s = self._solver
         return {
             "id": s.id(),
@@ -287,14 +289,18 @@ class Simulation:
         for key, shape in (("position", (n, dim)), ("velocity", (n, dim)), ("density", (n,))):
             if np.shape(state[key]) != shape:
                 raise ValueError(f"set_state: {key} has shape {np.shape(state[key])}, expected {shape}")
-        ids = s.id()
-        s.pos()[:] = np.asarray(state["position"]).T[:, ids]
-        s.vel()[:] = np.asarray(state["velocity"]).T[:, ids]
-        s.rho()[:] = np.asarray(state["density"])[ids]
+        ids = np.array(s.id())
+
+        def put(field, values):  # into the engine's memory, whichever backend's it is
+            s.set_field(field, np.ascontiguousarray(values, dtype=np.uint8 if field == "crossed_ever" else _REAL))
+
+        put("pos", np.asarray(state["position"]).T[:, ids])
+        put("vel", np.asarray(state["velocity"]).T[:, ids])
+        put("rho", np.asarray(state["density"])[ids])
         if "crossed_ever" in state:
-            s.crossed_ever()[:] = np.asarray(state["crossed_ever"], dtype=np.uint8)
+            put("crossed_ever", state["crossed_ever"])
         if "vorticity" in state and s.vorticity() is not None:  # alpha_vor's lagged state
-            s.vorticity()[:] = np.asarray(state["vorticity"])[ids]
+            put("vorticity", np.asarray(state["vorticity"])[ids])
         s.set_injected_energy(float(state.get("e_injected", 0.0)))
         s.set_time(float(state["t"]))
         s.set_steps(int(state["steps"]))
@@ -368,4 +374,10 @@ class Simulation:
 
     @property
     def bytes_allocated(self) -> int:
+        """Bytes of the engine's particle, cell and probe buffers (device memory on a GPU)."""
         return self._solver.bytes_allocated
+
+    @property
+    def device(self) -> dict | None:
+        """The GPU this simulation runs on and the device memory its buffers take (None on the CPU)."""
+        return _backends.device_info(self.backend, self.bytes_allocated)

@@ -1,7 +1,8 @@
 """One fingerprint of a resolved case (`riada.run.resolved_case`), shared by the run
 folder (resume checks that a checkpoint belongs to the case) and the sweeps (a finished
 run is reused by it): a hash of everything that decides the result, not the name,
-description or thread count (results are identical across thread counts)."""
+description, thread count (results are identical across thread counts) or backend (a
+checkpoint written on one backend resumes on another; run.json records which ran)."""
 
 from __future__ import annotations
 
@@ -16,6 +17,7 @@ def run_fingerprint(resolved: dict, *, trajectory: bool = False) -> str:
     for k in ("name", "description"):
         d.pop(k, None)
     d.get("run", {}).pop("threads", None)
+    d.get("run", {}).pop("backend", None)
     if trajectory:
         d.get("run", {}).pop("t_end", None)
     return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:16]

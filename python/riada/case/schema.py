@@ -132,6 +132,9 @@ class Run(_Strict):
     settle: float = Field(0.0, ge=0, description="seconds of dynamic relaxation before t = 0 (a fluid at rest "
                           "finds its equilibrium against the walls); 0 = release at once, as a dam break")
     threads: int | None = Field(None, ge=1, description="OpenMP threads; default all processors")
+    backend: Literal["cpu", "cuda"] | None = Field(
+        None, description="where the engine runs: cpu (OpenMP threads) or cuda (one NVIDIA GPU); default cpu, or "
+        "$RIADA_BACKEND. Not part of the run's fingerprint: a checkpoint resumes on either")
     max_out_fraction: float = Field(
         0.01, ge=0, le=1, description="stop the run when more than this fraction of the fluid has left the domain")
     perturb_velocity: float = Field(

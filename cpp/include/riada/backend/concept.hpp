@@ -6,14 +6,19 @@
 //   exclusive_scan(counts, n)              in place, returns the total
 //   counting_sort(key, n, nbins, bin_start, perm, slot, tie)   by cell, ties by id
 //   gather(in, perm, n, out), fill(p, n, v), copy(in, n, out)
-//   upload(std::vector&&), download(buffer), load(p, i)   host data in and out, at
-//                                          set-up and output times only
+//   upload(std::vector&&), download(buffer), load(p, i), store(host, n, p),
+//   fetch(p, n, host)
+//                                          host data in and out, at set-up, output
+//                                          and checkpoint times only
+//   host_memory                            true where a Buffer's data() is host memory
+//                                          (the Python views are zero-copy there)
 //   gather_rates(rates, n, walk)           the fluid gather pass: how the backend walks
 //                                          the pairs of interactions/fluid_rates.hpp
 //   Walk                                   how a run of sorted candidates is scanned
 //                                          (neighbors/wall_walk.hpp)
 // The solver (cpp/src/) is templated on it; the functors it launches capture views
-// (pointers and sizes), never containers. Backends: Serial, OpenMP (host); CUDA next.
+// (pointers and sizes), never containers. Backends: Serial, OpenMP (host), Cuda
+// (backend/cuda/, device memory).
 // This follows the execution-policy shape of SPHinXsys (par_host / par_device) and
 // Kokkos (execution space + parallel_for/reduce/scan over functors), not Warp's
 // kernel-per-function style: the physics functors stay plain RIADA_HD structs.
@@ -41,6 +46,7 @@ struct NoOp {
 template <class B>
 concept Backend = requires(Index* idx, const Index* cidx, Real* r, const Real* cr, std::int64_t n) {
   { B::name } -> std::convertible_to<const char*>;
+  { B::host_memory } -> std::convertible_to<bool>;
   typename B::template Buffer<Real>;
   typename B::Walk;
   B::parallel_for(n, detail::NoOp{});
@@ -53,6 +59,8 @@ concept Backend = requires(Index* idx, const Index* cidx, Real* r, const Real* c
   { B::upload(std::vector<Real>{}) } -> std::same_as<typename B::template Buffer<Real>>;
   { B::download(std::declval<const typename B::template Buffer<Real>&>()) } -> std::same_as<std::vector<Real>>;
   { B::load(cr, n) } -> std::same_as<Real>;
+  B::store(cr, n, r);
+  B::fetch(cr, n, r);
 };
 
 }  // namespace riada::backend

@@ -22,6 +22,7 @@ constexpr std::int64_t kReduceBlock = 4096;
 
 template <class Exec>
 struct HostPrimitives {
+  static constexpr bool host_memory = true;
   template <class T>
   using Buffer = std::vector<T>;  // host memory; views are .data() and .size()
 
@@ -93,6 +94,14 @@ struct HostPrimitives {
   template <class T>
   static T load(const T* p, std::int64_t i) {  // one value, for messages and launch sizes
     return p[i];
+  }
+  template <class T>
+  static void store(const T* host, std::int64_t n, T* p) {  // n host values into the backend's memory at p
+    std::copy(host, host + n, p);
+  }
+  template <class T>
+  static void fetch(const T* p, std::int64_t n, T* host) {  // n values of the backend's memory at p to the host
+    std::copy(p, p + n, host);
   }
 };
 
