@@ -211,7 +211,7 @@ Speed speed(const char* name, SolverParams p, const Case& c, int steps) {
   const double t_before = s.time();
   t0 = std::chrono::steady_clock::now();
   s.step(steps);
-  if constexpr (!B::host_memory) cuda_check(cudaDeviceSynchronize(), "synchronize");
+  if constexpr (!B::host_memory) backend::cuda_check(cudaDeviceSynchronize(), "synchronize");
   const double wall = seconds_since(t0);
   const double n = s.n_fluid(), sim = s.time() - t_before;
   Speed r;

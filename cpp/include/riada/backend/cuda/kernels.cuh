@@ -33,6 +33,16 @@ inline DeviceBuffer<unsigned char>& scratch(std::size_t bytes) {
   return s;
 }
 
+// where a reduction leaves its result, kept between calls: a cudaMalloc/cudaFree per
+// reduction would synchronise the device several times a step (cudaMalloc'd memory
+// is aligned for any T)
+template <class T>
+T* result_slot() {
+  static DeviceBuffer<unsigned char> s;
+  if (s.size() < sizeof(T)) s.resize(sizeof(T));
+  return reinterpret_cast<T*>(s.data());
+}
+
 }  // namespace cuda_detail
 
 template <class F>
@@ -52,12 +62,12 @@ template <class T, class Map, class Combine>
 T Cuda::reduce(std::int64_t n, T init, Map map, Combine combine) {
   if (n <= 0) return init;
   auto in = thrust::make_transform_iterator(thrust::counting_iterator<std::int64_t>(0), map);
-  DeviceBuffer<T> out(1);
+  T* out = cuda_detail::result_slot<T>();
   std::size_t bytes = 0;
-  cuda_check(cub::DeviceReduce::Reduce(nullptr, bytes, in, out.data(), n, combine, init), "reduce (size)");
+  cuda_check(cub::DeviceReduce::Reduce(nullptr, bytes, in, out, n, combine, init), "reduce (size)");
   auto& tmp = cuda_detail::scratch(bytes);
-  cuda_check(cub::DeviceReduce::Reduce(tmp.data(), bytes, in, out.data(), n, combine, init), "reduce");
-  return load(out.data(), 0);
+  cuda_check(cub::DeviceReduce::Reduce(tmp.data(), bytes, in, out, n, combine, init), "reduce");
+  return load(out, 0);
 }
 
 inline Index Cuda::exclusive_scan(Index* counts, std::int64_t n) {
