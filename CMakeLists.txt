@@ -18,41 +18,77 @@ endif()
 
 find_package(OpenMP COMPONENTS CXX)
 
-# Header-only physics + the backend-agnostic solver
-add_library(riada_engine STATIC cpp/src/solver.cpp)
-target_include_directories(riada_engine PUBLIC cpp/include)
-set_target_properties(riada_engine PROPERTIES POSITION_INDEPENDENT_CODE ON)
-if(RIADA_DOUBLE)
-  target_compile_definitions(riada_engine PUBLIC RIADA_DOUBLE)
-endif()
-if(OpenMP_CXX_FOUND)
-  target_link_libraries(riada_engine PUBLIC OpenMP::OpenMP_CXX)
-endif()
-if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  # -fno-math-errno: sqrt vectorizes (nothing reads errno); hidden visibility: the
-  # engine's inline functions are not interposable, so the compiler inlines them
-  target_compile_options(riada_engine PRIVATE -Wall -Wextra -fno-math-errno -fno-semantic-interposition)
-  set_target_properties(riada_engine PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+# The engine (header-only physics + the backend-agnostic solver) is built once per CPU
+# flavour, each into its own Python extension riada._core_<flavour>; riada/_core.py
+# loads the best one the CPU runs (runtime dispatch, issue 20):
+#   RIADA_NATIVE=ON   one flavour, "native" (-march=native): the fastest on this machine
+#   otherwise, x86-64 with GCC or Clang: "generic" (baseline x86-64), "avx2"
+#                     (-march=x86-64-v3: AVX2, FMA) and "avx512" (-march=x86-64-v4), so
+#                     that one build (a wheel) runs the fast paths wherever they exist
+#   elsewhere         "generic" only
+# RIADA_FLAVORS overrides the list (e.g. "generic;avx2" for a quicker build).
+set(RIADA_FLAVORS "" CACHE STRING "CPU flavours of the engine (native, generic, avx2, avx512)")
+if(NOT RIADA_FLAVORS)
   if(RIADA_NATIVE)
-    target_compile_options(riada_engine PUBLIC -march=native)
+    set(RIADA_FLAVORS native)
+  elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    set(RIADA_FLAVORS generic avx2 avx512)
+  else()
+    set(RIADA_FLAVORS generic)
   endif()
 endif()
 
-# What the engine was compiled for, recorded in every run.json: the sums of a pair loop
+# What a flavour was compiled for, recorded in every run.json: the sums of a pair loop
 # are vectorised per target, so the same case can round differently on another CPU, and a
 # chaotic result such as an impact count can change (docs/theory/ucorr.md, session 9).
-set(RIADA_TARGET "default")
-if(RIADA_NATIVE)
-  set(RIADA_TARGET "native")
-  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -march=native -Q --help=target
-                    OUTPUT_VARIABLE _riada_target_help ERROR_QUIET RESULT_VARIABLE _riada_rc)
-    if(_riada_rc EQUAL 0 AND _riada_target_help MATCHES "-march=[ \t]+([A-Za-z0-9_.-]+)")
-      set(RIADA_TARGET "${CMAKE_MATCH_1}")
+# "default" is the baseline x86-64 of generic; native names the CPU GCC tuned for.
+function(riada_flavor_target flavor out)
+  set(t "default")
+  if(flavor STREQUAL "avx2")
+    set(t "x86-64-v3")
+  elseif(flavor STREQUAL "avx512")
+    set(t "x86-64-v4")
+  elseif(flavor STREQUAL "native")
+    set(t "native")
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      execute_process(COMMAND ${CMAKE_CXX_COMPILER} -march=native -Q --help=target
+                      OUTPUT_VARIABLE help ERROR_QUIET RESULT_VARIABLE rc)
+      if(rc EQUAL 0 AND help MATCHES "-march=[ \t]+([A-Za-z0-9_.-]+)")
+        set(t "${CMAKE_MATCH_1}")
+      endif()
     endif()
   endif()
-endif()
-message(STATUS "riada: engine compiled for ${RIADA_TARGET} (${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION})")
+  set(${out} "${t}" PARENT_SCOPE)
+endfunction()
+
+foreach(_flavor ${RIADA_FLAVORS})
+  set(_eng riada_engine_${_flavor})
+  add_library(${_eng} STATIC cpp/src/solver.cpp)
+  target_include_directories(${_eng} PUBLIC cpp/include)
+  set_target_properties(${_eng} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  if(RIADA_DOUBLE)
+    target_compile_definitions(${_eng} PUBLIC RIADA_DOUBLE)
+  endif()
+  if(OpenMP_CXX_FOUND)
+    target_link_libraries(${_eng} PUBLIC OpenMP::OpenMP_CXX)
+  endif()
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    # -fno-math-errno: sqrt vectorizes (nothing reads errno); hidden visibility: the
+    # engine's inline functions are not interposable, so the compiler inlines them
+    target_compile_options(${_eng} PRIVATE -Wall -Wextra -fno-math-errno -fno-semantic-interposition)
+    set_target_properties(${_eng} PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+    if(_flavor STREQUAL "native")
+      target_compile_options(${_eng} PUBLIC -march=native)
+    elseif(_flavor STREQUAL "avx2")
+      target_compile_options(${_eng} PUBLIC -march=x86-64-v3)
+    elseif(_flavor STREQUAL "avx512")
+      target_compile_options(${_eng} PUBLIC -march=x86-64-v4)
+    endif()
+  endif()
+  riada_flavor_target(${_flavor} _t)
+  set(RIADA_TARGET_${_flavor} "${_t}")
+  message(STATUS "riada: engine flavour ${_flavor} compiled for ${_t} (${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION})")
+endforeach()
 
 # The CUDA backend: the solver instantiated by nvcc, plus the device queries. Its
 # header (backend/cuda/cuda.hpp) is plain C++ over the runtime API, so the bindings,
@@ -121,13 +157,22 @@ if(SKBUILD OR RIADA_PYTHON)
     COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
     OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE nanobind_ROOT)
   find_package(nanobind CONFIG REQUIRED)
-  nanobind_add_module(_core NB_STATIC bindings/module.cpp)
-  target_link_libraries(_core PRIVATE riada_engine)
-  if(RIADA_HAVE_CUDA)
-    target_link_libraries(_core PRIVATE riada_cuda)
-    target_compile_definitions(_core PRIVATE RIADA_CUDA_ARCHS="${CMAKE_CUDA_ARCHITECTURES}")
-  endif()
-  target_compile_definitions(_core PRIVATE RIADA_VERSION="${PROJECT_VERSION}" RIADA_TARGET="${RIADA_TARGET}"
-                             RIADA_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
-  install(TARGETS _core LIBRARY DESTINATION riada)
+  # which CPU features this CPU has (riada/_core.py asks before loading a flavour):
+  # baseline code only, so that it loads on any x86-64
+  nanobind_add_module(_cpu NB_STATIC NB_DOMAIN riada_cpu bindings/cpu.cpp)
+  install(TARGETS _cpu LIBRARY DESTINATION riada)
+  foreach(_flavor ${RIADA_FLAVORS})
+    set(_mod _core_${_flavor})
+    # each flavour in a nanobind domain of its own: two may be loaded in one process
+    nanobind_add_module(${_mod} NB_STATIC NB_DOMAIN riada_${_flavor} bindings/module.cpp)
+    target_link_libraries(${_mod} PRIVATE riada_engine_${_flavor})
+    if(RIADA_HAVE_CUDA)
+      target_link_libraries(${_mod} PRIVATE riada_cuda)
+      target_compile_definitions(${_mod} PRIVATE RIADA_CUDA_ARCHS="${CMAKE_CUDA_ARCHITECTURES}")
+    endif()
+    target_compile_definitions(${_mod} PRIVATE RIADA_MODULE=${_mod} RIADA_FLAVOR="${_flavor}"
+                               RIADA_VERSION="${PROJECT_VERSION}" RIADA_TARGET="${RIADA_TARGET_${_flavor}}"
+                               RIADA_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
+    install(TARGETS ${_mod} LIBRARY DESTINATION riada)
+  endforeach()
 endif()

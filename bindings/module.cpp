@@ -1,4 +1,5 @@
-// nanobind module riada._core: the Solver variants of every backend, their
+// nanobind module riada._core_<flavour> (riada._core loads the one this CPU runs best:
+// python/riada/_core.py): the Solver variants of every backend, their
 // parameters, the particle fields (zero-copy views on the host backends, copies on a
 // device backend), and a small `testing` submodule that exposes the pure formulas and
 // the neighbour search to the Python test suite.
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "riada/backend/openmp.hpp"
+#include "riada/backend/cpu/hit_filter.hpp"
 #include "riada/backend/serial.hpp"
 #include "riada/integrators/time_step.hpp"
 #include "riada/neighbors/cell_grid.hpp"
@@ -301,8 +303,16 @@ nb::ndarray<nb::numpy, Index> neighbor_pairs(InReal2 pos_in, std::vector<double>
 
 }  // namespace
 
-NB_MODULE(_core, m) {
-  m.doc() = "riada C++ core: WCSPH engine (one submodule of Solver classes per backend)";
+#ifndef RIADA_MODULE  // the extension's name, riada._core_<flavour> (CMakeLists.txt)
+#define RIADA_MODULE _core_generic
+#endif
+#ifndef RIADA_FLAVOR
+#define RIADA_FLAVOR "generic"
+#endif
+
+NB_MODULE(RIADA_MODULE, m) {
+  m.doc() = "riada C++ core: WCSPH engine (one submodule of Solver classes per backend); loaded as riada._core";
+  m.attr("flavor") = RIADA_FLAVOR;  // the CPU flavour of this extension (riada/_core.py)
   m.attr("real_dtype") = sizeof(Real) == 4 ? "float32" : "float64";
   // the build a result came from (run.json "build"): CPU target, widest vector ISA, compiler
   m.attr("target") = RIADA_TARGET;
@@ -314,6 +324,14 @@ NB_MODULE(_core, m) {
   m.attr("simd") = "sse2";
 #else
   m.attr("simd") = "scalar";
+#endif
+  // which packing the gather's distance filter was built with (backend/cpu/hit_filter.hpp)
+#if defined(RIADA_HIT_FILTER_AVX512)
+  m.attr("hit_filter") = "avx512";
+#elif defined(RIADA_HIT_FILTER_AVX2)
+  m.attr("hit_filter") = "avx2";
+#else
+  m.attr("hit_filter") = "generic";
 #endif
   m.attr("compiler") = RIADA_COMPILER;
 #if defined(_OPENMP)

@@ -273,7 +273,9 @@ def info():
     """Version, build options, backends and threads."""
     out.print(f"riada {__version__}")
     out.print(f"  real type   : {_core.real_dtype}")
-    out.print(f"  compiled for: {_core.target} ({_core.simd} vectors), {_core.compiler}")
+    out.print(f"  engine      : flavour {_core.flavor} of {', '.join(_core.flavors_built)} (chosen for this CPU; "
+              "RIADA_ISA=<flavour> forces one)", highlight=False)
+    out.print(f"  compiled for: {_core.target} ({_core.simd} vectors, {_core.hit_filter} hit filter), {_core.compiler}")
     omp = "" if _core.openmp else " (built without OpenMP: one thread)"
     out.print(f"  backends    : {', '.join(_core.backends)}{omp}", highlight=False)
     out.print(f"  processors  : {_core.num_procs()}, OpenMP max threads {_core.max_threads()}")

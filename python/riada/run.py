@@ -66,7 +66,8 @@ def build_info(backend: str = "openmp") -> dict:
     return {"version": __version__, "real": _core.real_dtype, "openmp": bool(_core.openmp), "backend": backend,
             "python": platform.python_version(), "machine": platform.machine(), "processors": _core.num_procs(),
             # what the engine was compiled for: another target may round, and so end, differently
-            "target": _core.target, "simd": _core.simd, "compiler": _core.compiler}
+            "flavor": _core.flavor, "target": _core.target, "simd": _core.simd, "hit_filter": _core.hit_filter,
+            "compiler": _core.compiler}
 
 
 @dataclass

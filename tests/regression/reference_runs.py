@@ -65,17 +65,20 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--write", action="store_true", help="store the end states for this build target")
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--target", default=None,
+                    help="store under this target instead of riada._core.target: for an old commit built with "
+                    "CXXFLAGS=-march=<target>, whose build could not name it (e.g. x86-64-v3, the avx2 flavour)")
     args = ap.parse_args()
     for name in RUNS:
         s = run(name, args.threads)
         print(f"{name}: t = {float(s['t']):.6f} s, {int(s['steps'])} steps, target {riada._core.target}")
         if args.write:
-            p = path(name)
+            p = path(name, args.target)
             p.parent.mkdir(parents=True, exist_ok=True)
             np.savez_compressed(p, **s)
             (p.parent / "build.json").write_text(json.dumps(
-                {"target": riada._core.target, "simd": riada._core.simd, "compiler": riada._core.compiler,
-                 "real": riada._core.real_dtype}, indent=1) + "\n")
+                {"target": args.target or riada._core.target, "simd": riada._core.simd,
+                 "compiler": riada._core.compiler, "real": riada._core.real_dtype}, indent=1) + "\n")
 
 
 if __name__ == "__main__":
