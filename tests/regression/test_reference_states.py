@@ -1,9 +1,11 @@
 """Numbers unchanged: the reference runs (reference_runs.py) end where the engine of
 the commit before the backend restructuring (7757fd3) ended, bit for bit, on the build
-target (and compiler) that stored them: `znver3` (-march=native on AMD EPYC, AVX2) and
-`default` (RIADA_NATIVE=OFF, generic x86-64; CI's second build). Another target rounds its vector sums differently (run.json
+target (and compiler) that stored them: `znver3` (-march=native on AMD EPYC, AVX2),
+`x86-64-v3` (the avx2 flavour; 7757fd3 built with CXXFLAGS=-march=x86-64-v3, and equal
+to znver3's bit for bit) and `default` (the generic flavour, baseline x86-64; CI's
+second suite). Another target rounds its vector sums differently (run.json
 build.target), so there the comparison is skipped with the reason shown; store that
-target's states from a build of 7757fd3 (reference_runs.py --write) to cover it."""
+target's states from a build of 7757fd3 (reference_runs.py --write [--target]) to cover it."""
 
 import json
 
