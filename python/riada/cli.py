@@ -132,23 +132,30 @@ def check(case: Annotated[Path, typer.Argument(help="case file (TOML)")], set_: 
     """Validate CASE and report its particle counts, without running it."""
     from .case import build_particles
 
+    from .case.estimate import estimate
+
     c = _load(case, set_)
     try:
+        est = estimate(c)
+        out.print(escape(f"estimate before building: {est.describe()} (run.max_particles = {c.run.max_particles:.3g})"),
+                  highlight=False)
         p = build_particles(c)
     except CaseError as e:
         _fail(e)
     t = Table(title=f"{c.name}: valid ({c.dim}D, dp = {c.physics.dp} m, preset {c.preset})")
     t.add_column("item")
     t.add_column("particles", justify="right")
+    t.add_column("estimate", justify="right")
     t.add_column("note")
     for i, (f, n) in enumerate(zip(c.fluid, p.fluid_counts)):
-        t.add_row(f"fluid[{i}] {f.kind}", str(n), f"{p.removed[i]} lattice nodes carved out" if p.removed[i] else "")
+        t.add_row(f"fluid[{i}] {f.kind}", str(n), f"{est.fluid[i]:.0f}",
+                  f"{p.removed[i]} lattice nodes carved out" if p.removed[i] else "")
     for i, (w, n) in enumerate(zip(c.walls, p.wall_counts)):
-        t.add_row(f"walls[{i}] {w.kind}", str(n), "")
-    t.add_row("[bold]fluid total", str(len(p.fluid_pos)), "")
-    t.add_row("[bold]walls total", str(len(p.wall_pos)), "")
+        t.add_row(f"walls[{i}] {w.kind}", str(n), f"{est.walls[i]:.0f}", "")
+    t.add_row("[bold]fluid total", str(len(p.fluid_pos)), f"{sum(est.fluid):.0f}", "")
+    t.add_row("[bold]walls total", str(len(p.wall_pos)), f"{sum(est.walls):.0f}", "")
     if p.dummy_pos is not None:
-        t.add_row("[bold]dummy walls", str(len(p.dummy_pos)),
+        t.add_row("[bold]dummy walls", str(len(p.dummy_pos)), f"{est.dummies:.0f}",
                   f"{c.physics.resolved_dummy_layers} layers behind each face (Adami et al. 2012)")
     out.print(t)
     lo, hi = p.domain

@@ -6,6 +6,8 @@ Every field has one documented default; the ones without a sane default (``dp``,
 
 from __future__ import annotations
 
+import types
+import typing
 from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
@@ -14,12 +16,38 @@ DensityFilterName = Literal["none", "sigma_clip", "delta_sph_molteni2009", "delt
 KernelName = Literal["wendland_c2", "cubic_spline"]
 
 
-class AlphaVorParams(BaseModel):
+def _accepts_bool(annotation) -> bool:
+    if annotation is bool:
+        return True
+    return any(_accepts_bool(a) for a in typing.get_args(annotation) if a is not Ellipsis)
+
+
+def _holds_bool(value) -> bool:
+    return isinstance(value, bool) or (isinstance(value, (list, tuple)) and any(isinstance(v, bool) for v in value))
+
+
+class Model(BaseModel):
+    """The base of every parameter and case-file model: unknown keys are errors, every
+    number is finite, and true/false is accepted only where the key is an on/off switch
+    (pydantic would read true as 1.0 for a coefficient)."""
+
+    model_config = ConfigDict(extra="forbid", validate_assignment=True, allow_inf_nan=False)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _no_bools_for_numbers(cls, data):
+        if isinstance(data, dict):
+            for name, field in cls.model_fields.items():
+                if name in data and _holds_bool(data[name]) and not _accepts_bool(field.annotation):
+                    raise ValueError(f"{name}: expected a number, got {str(data[name]).lower()} "
+                                     "(true/false is for on/off keys)")
+        return data
+
+
+class AlphaVorParams(Model):
     """alpha_vor: Monaghan's alpha per particle from its vorticity (paper eqs. 10-14, SPEC §2,
     docs/theory/alpha_vor.md): omega_min/max = c_min/c_max dp^exponent; alpha = alpha_low
     below omega_min, slope dp (omega - omega_min) between, dp omega_max above."""
-
-    model_config = ConfigDict(extra="forbid", validate_assignment=True)
 
     c_min: float = Field(0.02, ge=0, description="alpha_vor: omega_min = c_min dp^exponent (1/s, dp in m), paper eq. 10")
     c_max: float = Field(0.03, ge=0, description="alpha_vor: omega_max = c_max dp^exponent, paper eq. 11")
@@ -35,10 +63,8 @@ class AlphaVorParams(BaseModel):
         return self
 
 
-class CorrectionParams(BaseModel):
+class CorrectionParams(Model):
     """Thermodynamic correction U_corr (paper eqs. 15-18, SPEC §3, docs/theory/ucorr.md)."""
-
-    model_config = ConfigDict(extra="forbid", validate_assignment=True)
 
     kind: Literal["none", "paper", "energy"] = Field(
         "none", description="U_corr: 'paper' = eq. 18, dv = coef sqrt(du/dt dt / rho) along v (paper units); "
@@ -49,10 +75,8 @@ class CorrectionParams(BaseModel):
                            "to add kinetic energy along, and is left as it is")
 
 
-class PhysicsParams(BaseModel):
+class PhysicsParams(Model):
     """Physical and numerical parameters of the WCSPH engine (SI units)."""
-
-    model_config = ConfigDict(extra="forbid", validate_assignment=True)
 
     dp: float = Field(gt=0, description="initial particle spacing (m)")
     h_factor: float = Field(1.3, gt=0.5, le=3.0, description="smoothing length h = h_factor * dp")

@@ -118,6 +118,10 @@ class Simulation:
             raise ValueError(f"domain: lo and hi need {dim} coordinates each")
         if threads is not None and threads < 1:
             raise ValueError(f"threads must be >= 1, got {threads}")
+        if threads is not None and threads > 4 * _core.num_procs():
+            # thousands of OpenMP threads exhaust the stacks and crash the process
+            raise ValueError(f"threads = {threads} is more than 4 per processor ({_core.num_procs()} here): "
+                             "lower run.threads / --threads")
         self.threads = threads or _core.num_procs()
         _core.set_threads(self.threads)
         self.params = params

@@ -16,8 +16,8 @@ CASES = Path(__file__).resolve().parents[2] / "cases"
 ORDER = ("native", "avx512", "avx2", "generic")
 
 
-def child(code: str, **env) -> subprocess.CompletedProcess:
-    e = {k: v for k, v in os.environ.items() if k != "RIADA_ISA"}
+def child(code: str, keep_isa: bool = False, **env) -> subprocess.CompletedProcess:
+    e = {k: v for k, v in os.environ.items() if keep_isa or k != "RIADA_ISA"}
     e.update(env)
     return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=e, timeout=600)
 
@@ -46,7 +46,7 @@ def test_riada_isa_forces_a_flavour_and_refuses_one_not_built():
 
 
 def test_info_names_the_flavour():
-    r = child("from riada.cli import main; import sys; sys.argv = ['riada', 'info']; main()")
+    r = child("from riada.cli import main; import sys; sys.argv = ['riada', 'info']; main()", keep_isa=True)
     assert r.returncode == 0, r.stderr
     assert f"flavour {_core.flavor}" in r.stdout
 

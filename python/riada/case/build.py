@@ -80,7 +80,12 @@ def _solid_box_walls(s: SolidBox, spacing: float, tanks: list[Tank]):
 
 
 def build_particles(case: Case) -> Particles:
-    """Particles of `case`; a problem raises CaseError naming the case file and the item."""
+    """Particles of `case`; a problem raises CaseError naming the case file and the item.
+    A case too big for run.max_particles or for this machine's memory is refused from
+    its estimate (case/estimate.py) before anything is built."""
+    from .estimate import check_size
+
+    check_size(case)
     try:
         return _build(case)
     except CaseError as e:
@@ -182,7 +187,9 @@ def _build(case: Case) -> Particles:
         frho.append(rho)
         counts.append(len(pts))
         removed.append(n0 - len(pts))
+    _check_coincident(fpos, origin, dp)
     fluid_pos = np.concatenate(fpos)
+    _check_clear_of_walls(fluid_pos, counts, wall_pos, wall_counts, dp)
 
     # domain
     if case.domain.lo is not None:
@@ -193,8 +200,9 @@ def _build(case: Case) -> Particles:
             out = ~np.all((pts >= lo) & (pts < hi), axis=1) if len(pts) else np.zeros(0, bool)
             if out.any():
                 k = int(np.argmax(out))
-                raise CaseError(f"domain: {int(out.sum())} {what} particles lie outside the domain box "
-                                f"{lo.tolist()} .. {hi.tolist()}, e.g. at {np.round(pts[k], 6).tolist()}")
+                raise CaseError(f"domain.lo / domain.hi: {int(out.sum())} {what} particles lie outside the domain "
+                                f"box {lo.tolist()} .. {hi.tolist()}, e.g. at {np.round(pts[k], 6).tolist()}: widen "
+                                "the domain, or leave both keys out for the default")
         domain = (lo, hi)
     else:
         domain = default_domain(np.concatenate([fluid_pos, wall_pos] + ([] if dummy_pos is None else [dummy_pos])), p.h)
@@ -204,6 +212,44 @@ def _build(case: Case) -> Particles:
         fluid_vel = fluid_vel + rng.uniform(-case.run.perturb_velocity, case.run.perturb_velocity, fluid_vel.shape)
     return Particles(fluid_pos, fluid_vel, np.concatenate(frho), wall_pos, wall_nrm, domain, dummy_pos, dummy_nrm,
                      counts, wall_counts, removed)
+
+
+def _check_coincident(blocks: list[np.ndarray], origin, dp: float) -> None:
+    """Fluid blocks share one lattice, so two that overlap put particles on the same
+    nodes: refuse that, naming the two tables (never start a run with two particles at
+    one point)."""
+    if len(blocks) < 2:
+        return
+    seen: dict[tuple, int] = {}
+    for i, pts in enumerate(blocks):
+        nodes = np.round((pts - origin) / dp).astype(np.int64)
+        uniq, idx = np.unique(nodes, axis=0, return_index=True)
+        for j, prev in seen.items():
+            both = np.intersect1d(prev.view([("", prev.dtype)] * prev.shape[1]).ravel(),
+                                  uniq.view([("", uniq.dtype)] * uniq.shape[1]).ravel())
+            if len(both):
+                raise CaseError(f"fluid[{j}] and fluid[{i}] overlap: {len(both)} of their particles would sit on "
+                                "the same lattice nodes; make the blocks disjoint (or merge them into one)")
+        seen[i] = uniq
+
+
+def _check_clear_of_walls(fluid_pos: np.ndarray, counts: list[int], wall_pos: np.ndarray, wall_counts: list[int],
+                          dp: float) -> None:
+    """No fluid particle on a wall: the carving keeps fluid dp/2 off tanks, boxes and
+    STL walls, so a fluid particle within dp/4 of a wall particle means a block placed
+    on walls that no carving covers (e.g. the walls of a second vessel)."""
+    if not len(wall_pos) or not len(fluid_pos):
+        return
+    from scipy.spatial import cKDTree
+
+    d, k = cKDTree(wall_pos).query(fluid_pos, distance_upper_bound=0.25 * dp)
+    on = np.isfinite(d)
+    if on.any():
+        a = int(np.argmax(on))
+        fi = int(np.searchsorted(np.cumsum(counts), a, side="right"))
+        wi = int(np.searchsorted(np.cumsum(wall_counts), int(k[a]), side="right"))
+        raise CaseError(f"fluid[{fi}] lies on walls[{wi}]: {int(on.sum())} fluid particles within dp/4 of its wall "
+                        f"particles, e.g. at {np.round(fluid_pos[a], 6).tolist()}; move the block off the wall")
 
 
 def _dummies(case: Case, tanks, origin) -> tuple[np.ndarray, np.ndarray]:

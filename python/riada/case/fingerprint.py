@@ -2,7 +2,8 @@
 folder (resume checks that a checkpoint belongs to the case) and the sweeps (a finished
 run is reused by it): a hash of everything that decides the result, not the name,
 description, thread count (results are identical across thread counts) or backend (a
-checkpoint written on one backend resumes on another; run.json records which ran)."""
+checkpoint written on one backend resumes on another; run.json records which ran), nor
+run.max_particles."""
 
 from __future__ import annotations
 
@@ -18,6 +19,7 @@ def run_fingerprint(resolved: dict, *, trajectory: bool = False) -> str:
         d.pop(k, None)
     d.get("run", {}).pop("threads", None)
     d.get("run", {}).pop("backend", None)
+    d.get("run", {}).pop("max_particles", None)  # a guard on the size, not part of the result
     if trajectory:
         d.get("run", {}).pop("t_end", None)
     return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:16]

@@ -87,13 +87,43 @@ def _describe(err: dict) -> str:
     msg = err["msg"]
     inp = err.get("input")
     if kind in ("float_parsing", "int_parsing", "float_type", "int_type") and isinstance(inp, str):
-        return (f"{where}: expected a plain number in SI units, got {inp!r} "
+        return (f"{where}: expected a plain number in SI units, got {_short(inp)} "
                 f"(write e.g. 0.02 for 2 cm: units are not parsed)")
+    if kind == "string_pattern_mismatch":
+        allowed = err.get("ctx", {}).get("pattern", "").strip("^$+").strip("[]").replace("A-Za-z0-9", "")
+        return f"{where}: use only letters, digits and {' '.join(allowed)} (got {_short(inp)})"
     if kind == "union_tag_invalid":
         return f"{where}: {msg}"
     if kind == "value_error":
         msg = msg.removeprefix("Value error, ")
-    return f"{where}: {msg}" + (f" (got {inp!r})" if kind not in ("value_error", "model_type") and not isinstance(inp, dict) and inp is not None else "")
+    return f"{where}: {msg}" + (f" (got {_short(inp)})" if kind not in ("value_error", "model_type") and not isinstance(inp, dict) and inp is not None else "")
+
+
+MAX_DEPTH = 16  # tables and arrays nested deeper than any case needs (the schema's deepest is 4)
+MAX_SHOWN = 80  # characters of a bad value quoted in a message
+
+
+def _short(v) -> str:
+    r = repr(v)
+    return r if len(r) <= MAX_SHOWN else r[: MAX_SHOWN - 25] + f"... ({len(r)} characters)"
+
+
+def _depth(v, limit: int) -> int:
+    """Nesting depth of tables and arrays, counted without recursion, up to limit + 1."""
+    deepest, todo = 0, [(v, 1)]
+    while todo:
+        node, d = todo.pop()
+        if isinstance(node, (dict, list)):
+            deepest = max(deepest, d)
+            if d > limit:
+                return d
+            todo.extend((c, d + 1) for c in (node.values() if isinstance(node, dict) else node))
+    return deepest
+
+
+def _check_depth(raw, source: str) -> None:
+    if _depth(raw, MAX_DEPTH) > MAX_DEPTH:
+        raise CaseError(f"{source}: tables or arrays nested more than {MAX_DEPTH} deep; a case needs at most 4")
 
 
 def _parse_value(text: str):
@@ -101,6 +131,8 @@ def _parse_value(text: str):
         return tomllib.loads(f"v = {text}")["v"]
     except tomllib.TOMLDecodeError:
         return text  # a bare word: a string
+    except RecursionError:
+        raise CaseError(f"--set value {_short(text)}: nested too deeply") from None
 
 
 def apply_overrides(raw: dict, overrides: list[str] | None, source: str = "--set") -> dict:
@@ -109,22 +141,37 @@ def apply_overrides(raw: dict, overrides: list[str] | None, source: str = "--set
         if "=" not in item:
             raise CaseError(f"{source} {item!r}: expected key=value, e.g. physics.alpha=0.02")
         key, text = item.split("=", 1)
-        parts = [int(p) if p.isdigit() else p for p in key.strip().split(".")]
+        shown = _short(item)
+        if not key.strip() or any(not p for p in key.strip().split(".")):
+            raise CaseError(f"{source} {shown}: {key.strip()!r} is not a key (write e.g. physics.alpha=0.02)")
+        # an index is ASCII digits only (str.isdigit also takes '²', which int() refuses)
+        parts = [int(p) if p.isascii() and p.isdigit() else p for p in key.strip().split(".")]
         node = raw
         for i, part in enumerate(parts[:-1]):
-            try:
-                node = node[part] if isinstance(part, int) else node.setdefault(part, {})
-            except (IndexError, KeyError, TypeError, AttributeError):
-                raise CaseError(f"{source} {item!r}: {'.'.join(map(str, parts[: i + 1]))} does not exist") from None
-        if isinstance(parts[-1], int) and not (isinstance(node, list) and parts[-1] < len(node)):
-            raise CaseError(f"{source} {item!r}: index {parts[-1]} does not exist")
-        node[parts[-1]] = _parse_value(text.strip())
+            where = ".".join(map(str, parts[: i + 1]))
+            if isinstance(part, int) and not (isinstance(node, list) and part < len(node)):
+                raise CaseError(f"{source} {shown}: {where} does not exist")
+            if not isinstance(part, int) and not isinstance(node, dict):
+                raise CaseError(f"{source} {shown}: {'.'.join(map(str, parts[:i])) or 'the case'} is not a table, "
+                                f"so it has no key {part!r}")
+            node = node[part] if isinstance(part, int) else node.setdefault(part, {})
+        last = parts[-1]
+        if isinstance(last, int) and not (isinstance(node, list) and last < len(node)):
+            raise CaseError(f"{source} {shown}: index {last} does not exist")
+        if not isinstance(last, int) and not isinstance(node, dict):
+            where = ".".join(map(str, parts[:-1]))
+            kind = "a list (give an index, e.g. " + f"{where}.0.{last})" if isinstance(node, list) else "not a table"
+            raise CaseError(f"{source} {shown}: {where} is {kind}, so it has no key {last!r}")
+        node[last] = _parse_value(text.strip())
     return raw
 
 
 def validate_case(raw: dict, source: str = "<case>") -> Case:
+    _check_depth(raw, source)
     try:
         return Case.model_validate(raw)
+    except RecursionError:
+        raise CaseError(f"{source}: values nested too deeply to read") from None
     except ValidationError as e:
         problems = [_describe(err) for err in e.errors()]
         n = len(problems)
@@ -140,9 +187,13 @@ def read_toml(path: str | Path) -> dict:
     except (OSError, UnicodeDecodeError) as e:
         raise CaseError(f"{path}: cannot read the case file ({e})") from None
     try:
-        return tomllib.loads(text)
+        raw = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
         raise CaseError(f"{path}: not valid TOML: {e}") from None
+    except RecursionError:
+        raise CaseError(f"{path}: tables or arrays nested too deeply to read (a case needs at most 4 levels)") from None
+    _check_depth(raw, str(path))
+    return raw
 
 
 def load_case(path: str | Path, overrides: list[str] | None = None) -> Case:

@@ -39,16 +39,19 @@ from pathlib import Path
 
 from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, field_validator, model_validator
 
-from ..params import PhysicsParams
+from ..params import Model, PhysicsParams
 from .presets import PRESETS
 
 SCHEMA_VERSION = 1
 
-Coords = list[float]
+# every coordinate finite (Model) and within 100 km of the origin: beyond that float32
+# positions cannot resolve a particle spacing, and sizes overflow the builders
+MAX_COORD = 1e5
+Coords = list[Annotated[float, Field(ge=-MAX_COORD, le=MAX_COORD)]]
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+class _Strict(Model):
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
 
 class _BoxShape(_Strict):
@@ -131,10 +134,14 @@ class Run(_Strict):
     t_end: float = Field(gt=0, description="simulated time to run to (s)")
     settle: float = Field(0.0, ge=0, description="seconds of dynamic relaxation before t = 0 (a fluid at rest "
                           "finds its equilibrium against the walls); 0 = release at once, as a dam break")
-    threads: int | None = Field(None, ge=1, description="OpenMP threads; default all processors")
+    threads: int | None = Field(None, ge=1, le=1024, description="OpenMP threads; default all processors "
+                                "(at most 4 per processor)")
     backend: Literal["cpu", "cuda"] | None = Field(
         None, description="where the engine runs: cpu (OpenMP threads) or cuda (one NVIDIA GPU); default cpu, or "
         "$RIADA_BACKEND. Not part of the run's fingerprint: a checkpoint resumes on either")
+    max_particles: float = Field(
+        5e7, gt=0, description="refuse a case whose particle estimate (fluid + walls, from the geometry and dp, "
+        "before anything is built) exceeds this; a case that needs more memory than is available is refused too")
     max_out_fraction: float = Field(
         0.01, ge=0, le=1, description="stop the run when more than this fraction of the fluid has left the domain")
     perturb_velocity: float = Field(
@@ -200,7 +207,9 @@ class Case(_Strict):
     """A riada case: geometry, physics, run and output settings."""
 
     schema_version: Literal[1] = Field(description="version of this schema; 1")
-    name: str = Field("case", description="name of the case (used in file names and reports)")
+    name: str = Field("case", max_length=100, pattern=r"^[A-Za-z0-9_.+=-]+$",
+                      description="name of the case (used in file and folder names and reports): letters, "
+                      "digits and _ . + = -, no path separator")
     description: str = Field("", description="free text")
     dim: Literal[2, 3] = Field(description="2 (the x-z plane) or 3")
     preset: Literal["riada", "paper"] = Field("riada", description="physics defaults to start from (presets.py)")
@@ -227,6 +236,13 @@ class Case(_Strict):
                 merged["gravity"] = (0.0, -9.81) if data["dim"] == 2 else (0.0, 0.0, -9.81)
             data = {**data, "physics": merged}
         return data
+
+    @field_validator("name")
+    @classmethod
+    def _not_a_folder_step(cls, v):
+        if v in (".", ".."):
+            raise ValueError(f"{v!r} would name the folder itself or its parent")
+        return v
 
     @field_validator("fluid")
     @classmethod
