@@ -145,6 +145,13 @@ if(RIADA_HAVE_CUDA)
   foreach(_t ${_riada_cuda_parts})
     target_sources(riada_cuda PRIVATE $<TARGET_OBJECTS:${_t}>)
   endforeach()
+  # the device check (benchmarks/gpu_check.sh), built on demand from these objects:
+  # cmake --build <build dir> --target riada_cuda_check
+  if(OpenMP_CXX_FOUND)
+    add_executable(riada_cuda_check EXCLUDE_FROM_ALL cpp/tests/cuda_check.cu)
+    target_link_libraries(riada_cuda_check PRIVATE riada_cuda OpenMP::OpenMP_CXX)
+    target_compile_options(riada_cuda_check PRIVATE --extended-lambda --expt-relaxed-constexpr -Xcompiler=-fopenmp)
+  endif()
   message(STATUS "riada: CUDA backend for architectures ${CMAKE_CUDA_ARCHITECTURES} (${CMAKE_CUDA_COMPILER_VERSION})")
 else()
   message(STATUS "riada: no CUDA backend (RIADA_CUDA=${RIADA_CUDA})")

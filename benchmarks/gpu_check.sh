@@ -12,6 +12,8 @@
 #   3. with PY=1 (and the wheels of benchmarks/gpu_wheels.sh in .whl/, carried): builds
 #      the Python package with the CUDA backend and runs the `gpu` tests
 #      (tests/backends/test_cuda_backend.py).
+# BUILD_DIR=<a CMake build folder with the CUDA backend> builds the check from its
+# objects instead of compiling the solver again (CI does so with the pip build's folder).
 # Output: the program's lines, its exit status last (0 parity passed, 1 failed, 2 no
 # device, 3 build failed, 4 the gpu tests failed). Steps 1-2 need only nvcc and a C++20
 # host compiler: no Python, no network. CI runs steps 1-2 on a machine without a GPU.
@@ -23,22 +25,30 @@ cd "$(dirname "$0")/.."
 out="${OUT:-/tmp}"
 arch="${CUDA_ARCH:-native}"
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader 2>/dev/null || true
-echo "== build (nvcc -arch=$arch)"
 t0=$(date +%s)
 rm -f "$out/cuda_check" "$out"/solver_cuda_p*.o
-flags=(-std=c++20 -O3 --extended-lambda --expt-relaxed-constexpr -arch="$arch" -I cpp/include)
-pids=()
-for part in 1 2 3; do
-  for dim in 2 3; do
-    nvcc "${flags[@]}" -DRIADA_SOLVER_PART=$part -DRIADA_CUDA_DIM=$dim -c cpp/src/cuda/solver_cuda.cu \
-      -o "$out/solver_cuda_p${part}d${dim}.o" > "$out/nvcc_p${part}d${dim}.log" 2>&1 &
-    pids+=($!)
+if [ -n "${BUILD_DIR:-}" ] && [ -f "$BUILD_DIR/CMakeCache.txt" ]; then
+  # a CMake build that already compiled the CUDA backend (CI: the pip install's build
+  # folder): only the check program is compiled, against those objects
+  echo "== build (cmake --build $BUILD_DIR --target riada_cuda_check)"
+  cmake --build "$BUILD_DIR" --target riada_cuda_check 2>&1 | grep -v "warning #\|Remark" | tail -20
+  cp "$BUILD_DIR/riada_cuda_check" "$out/cuda_check" 2>/dev/null
+else
+  echo "== build (nvcc -arch=$arch)"
+  flags=(-std=c++20 -O3 --extended-lambda --expt-relaxed-constexpr -arch="$arch" -I cpp/include)
+  pids=()
+  for part in 1 2 3; do
+    for dim in 2 3; do
+      nvcc "${flags[@]}" -DRIADA_SOLVER_PART=$part -DRIADA_CUDA_DIM=$dim -c cpp/src/cuda/solver_cuda.cu \
+        -o "$out/solver_cuda_p${part}d${dim}.o" > "$out/nvcc_p${part}d${dim}.log" 2>&1 &
+      pids+=($!)
+    done
   done
-done
-for p in "${pids[@]}"; do wait "$p"; done
-cat "$out"/nvcc_p*.log | grep -v "warning #\|Remark" | grep . | head -40
-nvcc "${flags[@]}" -Xcompiler -fopenmp cpp/tests/cuda_check.cu "$out"/solver_cuda_p*.o -o "$out/cuda_check" -lgomp 2>&1 \
-  | grep -v "warning #\|Remark" | grep . | head -40
+  for p in "${pids[@]}"; do wait "$p"; done
+  cat "$out"/nvcc_p*.log | grep -v "warning #\|Remark" | grep . | head -40
+  nvcc "${flags[@]}" -Xcompiler -fopenmp cpp/tests/cuda_check.cu "$out"/solver_cuda_p*.o -o "$out/cuda_check" -lgomp 2>&1 \
+    | grep -v "warning #\|Remark" | grep . | head -40
+fi
 [ -x "$out/cuda_check" ] || { echo "build failed"; exit 3; }
 echo "   built in $(( $(date +%s) - t0 )) s"
 echo "== run"

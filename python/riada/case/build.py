@@ -18,6 +18,7 @@ import numpy as np
 from ..geometry import Tank, default_domain, fill_box, hydrostatic_density
 from .load import CaseError
 from .schema import Case, FluidBox, SolidBox, TankWalls, WallSTL
+from .stl import load_stl as _load_stl
 
 
 @dataclass
@@ -35,21 +36,6 @@ class Particles:
     fluid_counts: list[int] = field(default_factory=list)   # per [[fluid]] table
     wall_counts: list[int] = field(default_factory=list)    # per [[walls]] table
     removed: list[int] = field(default_factory=list)        # fluid nodes carved out, per [[fluid]]
-
-
-def _load_stl(path: Path, scale: float, where: str):
-    import trimesh
-
-    if not path.is_file():
-        raise CaseError(f"{where}.file: no such STL file: {path}")
-    try:
-        mesh = trimesh.load(path, file_type="stl", force="mesh")
-    except Exception as e:  # trimesh raises many kinds on a bad file
-        raise CaseError(f"{where}.file: cannot read STL {path}: {e}") from None
-    if not isinstance(mesh, trimesh.Trimesh) or len(mesh.faces) == 0:
-        raise CaseError(f"{where}.file: {path} holds no triangles")
-    mesh.apply_scale(scale)
-    return mesh
 
 
 def _stl_walls(w: WallSTL, spacing: float, base: Path, where: str):

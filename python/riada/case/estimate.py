@@ -15,7 +15,8 @@ import math
 from dataclasses import dataclass, field
 
 from .load import CaseError
-from .schema import Case, FluidBox, FluidSTL, SolidBox, TankWalls, WallSTL
+from .schema import Case, FluidBox, SolidBox, TankWalls
+from .stl import load_stl
 
 # bytes per particle, measured (benchmarks/RESULTS.md): the engine's buffers for the
 # fluid (the paper model, the largest), and what the build's numpy arrays peak at
@@ -70,37 +71,26 @@ def estimate(case: Case) -> Estimate:
     p = case.physics
     dp, dim = p.dp, case.dim
     est = Estimate()
-    for f in case.fluid:
+    for i, f in enumerate(case.fluid):
         if isinstance(f, FluidBox):
             est.fluid.append(math.prod(max(h - l, 0.0) / dp + 1 for l, h in zip(f.lo, f.hi)))
         else:
-            lo, hi = _stl_bounds(case, f)
-            est.fluid.append(math.prod((h - l) / dp + 1 for l, h in zip(lo, hi)))
+            lo, hi = _stl_mesh(case, f, f"fluid[{i}]").bounds
+            est.fluid.append(math.prod(float(h - l) / dp + 1 for l, h in zip(lo, hi)))
     layers = p.resolved_dummy_layers if p.uses_dummies else 0
-    for w in case.walls:
+    for i, w in enumerate(case.walls):
         spacing = w.spacing or dp / 2
         if isinstance(w, (TankWalls, SolidBox)):
             open_top = isinstance(w, TankWalls) and w.open_top
             est.walls.append(_box_nodes(w.lo, w.hi, open_top, spacing))
             est.dummies += layers * _box_nodes(w.lo, w.hi, open_top, dp)
         else:
-            est.walls.append(2.0 * _stl_area(case, w) / spacing**2)
+            est.walls.append(2.0 * float(_stl_mesh(case, w, f"walls[{i}]").area) / spacing**2)
     return est
 
 
-def _stl_mesh(case: Case, item):
-    from .build import _load_stl
-
-    return _load_stl(case._base_dir / item.file, item.scale, "stl")
-
-
-def _stl_bounds(case: Case, f: FluidSTL):
-    lo, hi = _stl_mesh(case, f).bounds
-    return lo.tolist(), hi.tolist()
-
-
-def _stl_area(case: Case, w: WallSTL) -> float:
-    return float(_stl_mesh(case, w).area)
+def _stl_mesh(case: Case, item, where: str):
+    return load_stl(case._base_dir / item.file, item.scale, where)
 
 
 def available_memory() -> float | None:
@@ -142,7 +132,10 @@ def _address_space_used() -> float | None:
 def check_size(case: Case) -> Estimate:
     """The estimate of `case`; raises CaseError when the case exceeds run.max_particles
     or the memory available, naming the estimate and what to change."""
-    est = estimate(case)
+    try:
+        est = estimate(case)
+    except CaseError as e:
+        raise CaseError(f"{case._source}: {e}") from None
     n, limit = est.particles, case.run.max_particles
     if not math.isfinite(n) or n > limit:
         raise CaseError(f"{case._source}: the case would make {est.describe()}, more than run.max_particles = "
