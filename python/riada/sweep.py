@@ -374,6 +374,9 @@ def _summary_plot(df: pd.DataFrame, sweep: Sweep, path: Path) -> None:
     plt = _import_pyplot()
     x = axes[0]
     others = [a for a in sweep.axis_names if a not in (x, ENSEMBLE_AXIS) and a in df]
+    listed = [a for a in others if df[a].map(lambda v: isinstance(v, (list, tuple))).any()]
+    if listed:  # an axis over a list-valued key (a velocity, a corner): group by its text
+        df = df.assign(**{a: df[a].map(str) for a in listed})
     fig, axs = plt.subplots(1, len(names), figsize=(4.5 * len(names), 3.6), squeeze=False)
     groups = df.groupby(others) if others else [((), df)]
     for ax, name in zip(axs[0], names):

@@ -258,3 +258,20 @@ probe = "S1"
     r = read_run(tmp_path / "out" / df["run_dir"].iloc[0])
     assert df["impacts"].iloc[0] == run_impacts(r).count >= 1
     assert df["S1_peak"].iloc[0] == pytest.approx(r.probes["p_S1"].max()) and df["S1_peak"].iloc[0] > 0
+
+
+def test_the_summary_plot_takes_an_axis_over_a_list_valued_key(tmp_path):
+    """issue 21: a sweep over fluid.0.velocity (lists) crashed in the plot after its runs"""
+    from types import SimpleNamespace
+
+    import pandas as pd
+
+    from riada.sweep import _summary_plot
+
+    df = pd.DataFrame({"physics.alpha": [0.01, 0.02, 0.01, 0.02],
+                       "fluid.0.velocity": [[0.0, 0.0], [0.0, 0.0], [1.0, 0.0], [1.0, 0.0]],
+                       "E_end": [1.0, 2.0, 3.0, 4.0], "status": ["finished"] * 4})
+    sweep = SimpleNamespace(spec=SimpleNamespace(extract=[SimpleNamespace(name="E_end")], name="s"),
+                            axis_names=["physics.alpha", "fluid.0.velocity"])
+    _summary_plot(df, sweep, tmp_path / "summary.png")
+    assert (tmp_path / "summary.png").stat().st_size > 1000
