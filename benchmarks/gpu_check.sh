@@ -12,8 +12,9 @@
 #   3. with PY=1 (and the wheels of benchmarks/gpu_wheels.sh in .whl/, carried): builds
 #      the Python package with the CUDA backend and runs the `gpu` tests
 #      (tests/backends/test_cuda_backend.py).
-# BUILD_DIR=<a CMake build folder with the CUDA backend> builds the check from its
-# objects instead of compiling the solver again (CI does so with the pip build's folder).
+# BUILD_DIR=<a CMake build folder with the CUDA backend, built for $CUDA_ARCH> links the
+# check with its solver objects instead of compiling the solver again (CI does so with
+# the pip build's folder).
 # Output: the program's lines, its exit status last (0 parity passed, 1 failed, 2 no
 # device, 3 build failed, 4 the gpu tests failed). Steps 1-2 need only nvcc and a C++20
 # host compiler: no Python, no network. CI runs steps 1-2 on a machine without a GPU.
@@ -27,12 +28,18 @@ arch="${CUDA_ARCH:-native}"
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader 2>/dev/null || true
 t0=$(date +%s)
 rm -f "$out/cuda_check" "$out"/solver_cuda_p*.o
-if [ -n "${BUILD_DIR:-}" ] && [ -f "$BUILD_DIR/CMakeCache.txt" ]; then
-  # a CMake build that already compiled the CUDA backend (CI: the pip install's build
-  # folder): only the check program is compiled, against those objects
-  echo "== build (cmake --build $BUILD_DIR --target riada_cuda_check)"
-  cmake --build "$BUILD_DIR" --target riada_cuda_check 2>&1 | grep -v "warning #\|Remark" | tail -20
-  cp "$BUILD_DIR/riada_cuda_check" "$out/cuda_check" 2>/dev/null
+objs=()
+if [ -n "${BUILD_DIR:-}" ]; then
+  # a build that already compiled the CUDA backend (CI: the pip install's CMake folder):
+  # its six solver objects are linked with the check program, nothing is compiled again.
+  # Not `cmake --build`: that folder's build tools (pip's isolated environment) are gone.
+  mapfile -t objs < <(find "$BUILD_DIR" -path "*riada_cuda_p*" -name "*.o" | sort)
+  [ "${#objs[@]}" -eq 6 ] || echo "   $BUILD_DIR holds ${#objs[@]} CUDA solver objects, not 6: compiling them here"
+fi
+if [ "${#objs[@]}" -eq 6 ]; then
+  echo "== build (nvcc -arch=$arch: cuda_check.cu, linked with the 6 solver objects of $BUILD_DIR)"
+  nvcc -std=c++20 -O3 --extended-lambda --expt-relaxed-constexpr -arch="$arch" -I cpp/include -Xcompiler -fopenmp \
+    cpp/tests/cuda_check.cu "${objs[@]}" -o "$out/cuda_check" -lgomp 2>&1 | grep -v "warning #\|Remark" | grep . | head -40
 else
   echo "== build (nvcc -arch=$arch)"
   flags=(-std=c++20 -O3 --extended-lambda --expt-relaxed-constexpr -arch="$arch" -I cpp/include)

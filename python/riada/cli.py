@@ -110,10 +110,18 @@ def run(case: Annotated[Path, typer.Argument(help="case file (TOML)")],
               f"{where} -> {folder}", highlight=False)
     if c.run.settle > 0 and not resume:
         out.print(f"settling for {c.run.settle:g} s (dynamic relaxation) before t = 0 ...", highlight=False)
+    from .errors import RunInterrupted
+    from .io import RunDirBusy
+
     try:
         with _Reporter(out) as rep:
             info = sim.run(folder, t_end=t_end, resume=resume, callback=rep)
     except CaseError as e:
+        _fail(e)
+    except RunInterrupted as e:
+        err.print(f"[bold red]interrupted:[/] {escape(str(e))}", highlight=False, soft_wrap=True)
+        raise typer.Exit(130)
+    except RunDirBusy as e:
         _fail(e)
     seg = info["this_segment"]
     rate = seg["particle_steps_per_s"] or 0.0

@@ -6,3 +6,8 @@ importing each other."""
 class SimulationError(RuntimeError):
     """The run went unstable (non-finite state, time-step collapse). The engine kept
     the last good state; ``diagnostics`` describes it."""
+
+
+class RunInterrupted(RuntimeError):
+    """Ctrl-C (or SIGTERM) arrived before the run had written anything, e.g. while it
+    settled: nothing is left to resume, and the same command starts over."""

@@ -14,6 +14,7 @@ the current state is written first). run.json says which, when and where.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import platform
@@ -31,7 +32,7 @@ from .case import Case, CaseError
 from .case.fingerprint import run_fingerprint
 from .post import front_position
 from .io import PvdSeries, RunDir, TimeSeriesWriter, read_checkpoint, write_checkpoint, write_particles
-from .errors import SimulationError
+from .errors import RunInterrupted, SimulationError
 
 if TYPE_CHECKING:
     from .simulation import Simulation
@@ -153,17 +154,35 @@ class Runner:
     # ---- the loop ----
     def run(self, t_end: float | None = None, resume: bool = False,
             callback: Callable[[RunProgress], None] | None = None) -> dict:
+        with contextlib.ExitStack() as held:  # the folder's lock, from when it exists to the end
+            return self._run(held, t_end, resume, callback)
+
+    def _run(self, held: contextlib.ExitStack, t_end, resume, callback) -> dict:
         sim, case, rd = self.sim, self.case, self.dir
         self.t_end = float(t_end if t_end is not None else case.run.t_end)
         out = case.output
         wall_before = 0.0
         if resume:
+            if rd.path.is_dir():
+                held.enter_context(rd.lock())
             wall_before = self._resume()
         else:
             if rd.holds_a_run():
                 raise CaseError(f"{rd.path} already holds a run: pass --resume to continue it, "
                                 "or choose another output folder (nothing was written)")
+            if case.run.settle > 0:  # before anything is written: Ctrl-C here leaves nothing to clean up
+                t_settle = time.perf_counter()
+                try:
+                    sim.settle(duration=case.run.settle)
+                except KeyboardInterrupt:
+                    raise RunInterrupted(f"interrupted while settling, before t = 0: nothing was written to "
+                                         f"{rd.path}; run the same command again to start over") from None
+                wall_before += time.perf_counter() - t_settle
             rd.create()
+            held.enter_context(rd.lock())
+            if rd.holds_a_run():  # another run got here first
+                raise CaseError(f"{rd.path} already holds a run: pass --resume to continue it, "
+                                "or choose another output folder")
             rd.write_case(self.resolved)
             if out.walls and len(sim.walls[0]):
                 write_particles(rd.walls, sim.walls[0], {"normal": sim.walls[1]})
@@ -171,10 +190,6 @@ class Runner:
                 write_particles(rd.dummies, sim.dummies, {})
             self.pvd = PvdSeries(rd.pvd)
             self.frame = 0
-            if case.run.settle > 0:
-                t_settle = time.perf_counter()
-                sim.settle(duration=case.run.settle)
-                wall_before += time.perf_counter() - t_settle
             self.e0 = sim.diagnostics.e_total
         self.series = TimeSeriesWriter(rd.timeseries, TIMESERIES_COLUMNS)
         self.probes = None

@@ -117,6 +117,61 @@ def test_ctrl_c_writes_a_checkpoint_and_exits_cleanly(tmp_path):
     assert r.returncode == 0, r.stderr
 
 
+def test_ctrl_c_while_settling_leaves_nothing_and_a_rerun_starts_over(tmp_path):
+    """issue 21: Ctrl-C during settling used to leave a folder that a new run refused and
+    --resume could not continue. Settling now comes before anything is written."""
+    import os
+
+    case = CASES / "dam_break_2d.toml"
+    out = tmp_path / "r"
+    p = subprocess.Popen(riada("run", case, "--out", out, *ARGS, "--set", "run.settle=60"), stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True, env={**os.environ, "PYTHONUNBUFFERED": "1"},
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    for line in p.stdout:
+        if "settling for" in line:
+            break
+    time.sleep(1.0)
+    assert p.poll() is None, "the settling ended before the interrupt"
+    p.send_signal(signal.SIGINT)
+    stdout, stderr = p.communicate(timeout=60)
+    assert p.returncode == 130, (stdout, stderr)
+    assert "Traceback" not in stderr and "interrupted while settling" in stderr
+    assert not (out / "case.resolved.toml").exists() and not (out / "run.json").exists()
+    r = subprocess.run(riada("run", case, "--out", out, *[a if a != "2.5" else "0.05" for a in ARGS],
+                             "--set", "run.settle=0.05"), capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+
+
+def test_a_second_run_into_a_busy_folder_is_refused_and_a_killed_run_reads_as_stopped(tmp_path):
+    """issue 21: two --resume at once both ran and interleaved timeseries.csv; a SIGKILLed
+    run left run.json at "running" for ever. The folder's lock (RunDir.lock) refuses the
+    second, and a "running" status with nobody holding the lock reads as "stopped"."""
+    from riada import read_run
+
+    case = CASES / "dam_break_2d.toml"
+    out = tmp_path / "r"
+    long = [a if a != "2.5" else "20" for a in ARGS]
+    p = subprocess.Popen(riada("run", case, "--out", out, *long), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True)
+    try:
+        wait_for_time(out, 0.15, p)
+        second = subprocess.run(riada("run", case, "--out", out, *long, "--resume"), capture_output=True, text=True)
+        assert second.returncode == 2, second.stderr
+        assert "is in use by another riada run" in second.stderr and "Traceback" not in second.stderr
+        assert read_run(out).info["status"] == "running"  # the first holds the lock
+    finally:
+        p.kill()
+        p.communicate(timeout=60)
+    info = read_run(out).info
+    assert info["status"] == "stopped" and "--resume" in info["message"]
+    ts = pd.read_csv(out / "timeseries.csv")
+    assert ts["t"].is_monotonic_increasing and not ts["t"].duplicated().any()
+    short = [a if a != "20" else "0.4" for a in long]
+    r = subprocess.run(riada("run", case, "--out", out, *short, "--resume"), capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert read_run(out).info["status"] == "finished"
+
+
 def test_sigterm_writes_a_checkpoint_and_marks_the_run_interrupted(tmp_path):
     """A scheduler's kill (SIGTERM) ends the run as Ctrl-C does: checkpoint, run.json says
     "interrupted" (not "running"), and --resume continues it."""

@@ -9,11 +9,16 @@
     DIR/walls.vtu            the wall particles, once
     DIR/dummies.vtu          the dummy wall particles, once (physics.boundary = "dummy_adami2012")
     DIR/checkpoint.h5        the last checkpoint (state + bookkeeping), for --resume
+    DIR/.lock                held (flock) by the process running in the folder, so that
+                             two runs or resumes cannot write it at once; the OS lets go
+                             of it when that process ends, however it ends
 """
 
 from __future__ import annotations
 
 import json
+import os
+from contextlib import contextmanager
 from pathlib import Path
 
 import tomli_w
@@ -29,6 +34,10 @@ def _drop_none(x):
     return x
 
 
+class RunDirBusy(RuntimeError):
+    """Another process is running in this run folder."""
+
+
 class RunDir:
     def __init__(self, path: str | Path):
         self.path = Path(path)
@@ -42,6 +51,47 @@ class RunDir:
     walls = property(lambda self: self.path / "walls.vtu")
     dummies = property(lambda self: self.path / "dummies.vtu")
     checkpoint = property(lambda self: self.path / "checkpoint.h5")
+    lock_file = property(lambda self: self.path / ".lock")
+
+    @contextmanager
+    def lock(self):
+        """Hold the folder for one run: a second run or resume into it is refused (a
+        RunDirBusy naming the process that holds it) instead of interleaving its rows."""
+        try:
+            import fcntl
+        except ImportError:  # no flock (Windows): no lock
+            yield
+            return
+        fd = os.open(self.lock_file, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                holder = os.pread(fd, 64, 0).decode(errors="replace").strip() or "another process"
+                raise RunDirBusy(f"{self.path} is in use by another riada run (pid {holder}): wait for it to "
+                                 "end, or choose another output folder (nothing was written)") from None
+            os.ftruncate(fd, 0)
+            os.pwrite(fd, str(os.getpid()).encode(), 0)
+            yield
+        finally:
+            os.close(fd)  # closing lets go of the lock
+
+    def in_use(self) -> bool:
+        """True while a process holds the folder's lock (a run is going on in it)."""
+        try:
+            import fcntl
+        except ImportError:
+            return False
+        if not self.lock_file.exists():
+            return False
+        fd = os.open(self.lock_file, os.O_RDONLY)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_SH | fcntl.LOCK_NB)
+            return False
+        except BlockingIOError:
+            return True
+        finally:
+            os.close(fd)
 
     def frame(self, k: int) -> Path:
         return self.frames / f"frame_{k:06d}.vtu"
@@ -60,4 +110,11 @@ class RunDir:
         write_text_atomic(self.run_json, json.dumps(info, indent=2, default=str) + "\n")
 
     def read_info(self) -> dict:
-        return json.loads(self.run_json.read_text(encoding="utf-8"))
+        """run.json; a "running" status whose process is gone (nobody holds the lock: it
+        was killed, the machine stopped, the disk filled) reads as "stopped"."""
+        info = json.loads(self.run_json.read_text(encoding="utf-8"))
+        if info.get("status") == "running" and not self.in_use():
+            info["status"] = "stopped"
+            info["message"] = ("the run's process ended without writing a final status (killed, the machine "
+                               "stopped, or the disk filled); --resume continues from the last checkpoint")
+        return info
