@@ -10,8 +10,9 @@ __version__ = "0.1.0"
 
 from . import backends, geometry, post, setups  # noqa: E402  (post: the README's riada.post.run_impacts)
 from .case import CaseError, load_case  # noqa: E402
+from .errors import DamagedRunFile, RunInterrupted, RunWriteError  # noqa: E402
 from .io import read_run  # noqa: E402
 from .params import PhysicsParams  # noqa: E402
 from .simulation import Diagnostics, Simulation, SimulationError  # noqa: E402
 
-__all__ = ["CaseError", "load_case", "read_run", "Diagnostics", "PhysicsParams", "Simulation", "SimulationError", "backends", "geometry", "post", "setups", "__version__"]
+__all__ = ["CaseError", "DamagedRunFile", "RunInterrupted", "RunWriteError", "load_case", "read_run", "Diagnostics", "PhysicsParams", "Simulation", "SimulationError", "backends", "geometry", "post", "setups", "__version__"]

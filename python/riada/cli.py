@@ -21,7 +21,7 @@ app = typer.Typer(add_completion=False, no_args_is_help=True, help="riada: weakl
 err = Console(stderr=True, soft_wrap=True)
 out = Console(soft_wrap=True)
 
-EXIT = {"finished": 0, "failed": 1, "escaped": 1, "interrupted": 130}
+EXIT = {"finished": 0, "failed": 1, "escaped": 1, "io_error": 3, "interrupted": 130}
 
 SetOpt = Annotated[Optional[list[str]], typer.Option("--set", help="override a case key, e.g. --set physics.alpha=0.02")]
 
@@ -92,8 +92,13 @@ def run(case: Annotated[Path, typer.Argument(help="case file (TOML)")],
         threads: Annotated[Optional[int], typer.Option("--threads", min=1, help="OpenMP threads")] = None,
         backend: Annotated[Optional[str], typer.Option(
             "--backend", help="cpu or cuda (default: the case's run.backend, else cpu)")] = None,
-        resume: Annotated[bool, typer.Option("--resume", help="continue from the run folder's last checkpoint")] = False):
+        resume: Annotated[bool, typer.Option("--resume", help="continue from the run folder's last checkpoint")] = False,
+        previous: Annotated[bool, typer.Option(
+            "--previous", help="with --resume: continue from the checkpoint before the last (checkpoint.prev.h5), "
+                               "when the last is damaged")] = False):
     """Validate CASE, build its particles, run it and write the run folder."""
+    if previous and not resume:
+        _fail("--previous goes with --resume (it picks the checkpoint a resumed run continues from)")
     c = _load(case, set_)
     folder = out_dir or Path(f"{c.name}_out")
     from .io import RunDir
@@ -110,19 +115,20 @@ def run(case: Annotated[Path, typer.Argument(help="case file (TOML)")],
               f"{where} -> {folder}", highlight=False)
     if c.run.settle > 0 and not resume:
         out.print(f"settling for {c.run.settle:g} s (dynamic relaxation) before t = 0 ...", highlight=False)
-    from .errors import RunInterrupted
+    from .errors import DamagedRunFile, RunInterrupted, RunWriteError
     from .io import RunDirBusy
 
     try:
         with _Reporter(out) as rep:
-            info = sim.run(folder, t_end=t_end, resume=resume, callback=rep)
-    except CaseError as e:
+            info = sim.run(folder, t_end=t_end, resume="previous" if previous else resume, callback=rep)
+    except (CaseError, RunDirBusy, DamagedRunFile) as e:
         _fail(e)
     except RunInterrupted as e:
         err.print(f"[bold red]interrupted:[/] {escape(str(e))}", highlight=False, soft_wrap=True)
         raise typer.Exit(130)
-    except RunDirBusy as e:
-        _fail(e)
+    except RunWriteError as e:
+        err.print(f"[bold red]cannot write:[/] {escape(str(e))}", highlight=False, soft_wrap=True)
+        raise typer.Exit(3)
     seg = info["this_segment"]
     rate = seg["particle_steps_per_s"] or 0.0
     msg = (f"{info['status']} at t = {info['t']:.6g} s: {info['steps']} steps, {info['wall_s']:.1f} s wall in all "
@@ -276,10 +282,18 @@ def report(run_dirs: Annotated[list[Path], typer.Argument(help="run folders")],
     (particles, times, coefficients, energies, impacts) and figures."""
     from .report import write_report
 
+    from .errors import DamagedRunFile, RunWriteError, write_error
+
     for d in run_dirs:
         if not (d / "run.json").exists():
             _fail(f"{d}: not a riada run folder (no run.json)")
-    page = write_report(run_dirs, out_dir)
+    try:
+        page = write_report(run_dirs, out_dir)
+    except DamagedRunFile as e:
+        _fail(e)
+    except OSError as e:
+        err.print(f"[bold red]cannot write:[/] {escape(str(write_error(e, str(out_dir))))}", highlight=False)
+        raise typer.Exit(3)
     out.print(f"wrote {page}", highlight=False)
 
 

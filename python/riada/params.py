@@ -22,6 +22,12 @@ def _accepts_bool(annotation) -> bool:
     return any(_accepts_bool(a) for a in typing.get_args(annotation) if a is not Ellipsis)
 
 
+def _takes_numbers(annotation) -> bool:
+    if annotation in (float, int):
+        return True
+    return any(_takes_numbers(a) for a in typing.get_args(annotation) if a is not Ellipsis)
+
+
 def _holds_bool(value) -> bool:
     return isinstance(value, bool) or (isinstance(value, (list, tuple)) and any(isinstance(v, bool) for v in value))
 
@@ -38,7 +44,8 @@ class Model(BaseModel):
     def _no_bools_for_numbers(cls, data):
         if isinstance(data, dict):
             for name, field in cls.model_fields.items():
-                if name in data and _holds_bool(data[name]) and not _accepts_bool(field.annotation):
+                if (name in data and _holds_bool(data[name]) and _takes_numbers(field.annotation)
+                        and not _accepts_bool(field.annotation)):
                     raise ValueError(f"{name}: expected a number, got {str(data[name]).lower()} "
                                      "(true/false is for on/off keys)")
         return data

@@ -8,6 +8,7 @@ Table 2 bands when the probes are named S1-S4 and H = 0.3 m)."""
 from __future__ import annotations
 
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -28,10 +29,12 @@ def _row(r) -> dict:
     p = r.case.get("physics", {})
     c = p.get("correction", {})
     ts = r.timeseries
-    b = energy_budget(ts)
+    nan = float("nan")
+    b = energy_budget(ts) if _has_rows(r) else SimpleNamespace(E0=nan, E_end=nan, E_integral=nan, dE_end=nan,
+                                                                 dE_integral=nan)
     try:
-        im = run_impacts(r)
-        impacts, itimes = im.count, ", ".join(f"{t:.2f}" for t in im.times)
+        im = run_impacts(r) if _has_rows(r) else None
+        impacts, itimes = (im.count, ", ".join(f"{t:.2f}" for t in im.times)) if im else (None, "")
     except ValueError:  # no tank or no wall loads in this run
         im, impacts, itimes = None, None, ""
     info = r.info
@@ -71,8 +74,10 @@ def write_report(run_dirs: list[str | Path], out: str | Path) -> Path:
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    runs = [read_run(d) for d in run_dirs]
-    rows = [_row(r) for r in runs]
+    every = [read_run(d) for d in run_dirs]
+    rows = [_row(r) for r in every]
+    runs = [r for r in every if _has_rows(r)]  # the figures: runs with a time series
+    empty = [r for r in every if not _has_rows(r)]
     figs: list[tuple[str, str]] = []
 
     def save(fig, name, caption):
@@ -110,7 +115,7 @@ def write_report(run_dirs: list[str | Path], out: str | Path) -> Path:
         save(fig, "vorticity.png", "Vorticity of the fluid particles (alpha_vor runs), and the same times dp.")
 
     # end-wall loads and impacts
-    loads = [(r, w["_impacts"]) for r, w in zip(runs, rows) if ts_has(r, "F_xhi")]
+    loads = [(r, w["_impacts"]) for r, w in zip(every, rows) if _has_rows(r) and ts_has(r, "F_xhi")]
     if loads:
         fig, axs = plt.subplots(len(loads), 1, figsize=(12, 2.6 * len(loads)), squeeze=False)
         for ax, (r, im) in zip(axs[:, 0], loads):
@@ -137,7 +142,7 @@ def write_report(run_dirs: list[str | Path], out: str | Path) -> Path:
              "walls within 0.1 s are a pressure burst, not counted).")
 
     # Fig. 11: Delta E / E_pi and the coefficient against dp
-    corr = [w for w in rows if w["kind"] != "none" and w["dp"]]
+    corr = [w for w in rows if w["kind"] != "none" and w["dp"] and np.isfinite(w["E_pi"])]
     if len({w["dp"] for w in corr}) >= 2:
         fig, ax = plt.subplots(1, 2, figsize=(11, 4))
         for kind in sorted({w["kind"] for w in corr}):
@@ -168,7 +173,12 @@ def write_report(run_dirs: list[str | Path], out: str | Path) -> Path:
         ax.legend(fontsize=7)
         save(fig, f"probes_{r.path.name}.png", f"Pressure probes of {r.path.name}, unfiltered.")
 
-    lines = ["# riada report", "", f"{len(runs)} run(s): " + ", ".join(f"`{r.path}`" for r in runs), "",
+    lines = ["# riada report", "", f"{len(every)} run(s): " + ", ".join(f"`{r.path}`" for r in every), ""]
+    if empty:
+        lines += ["Without a time series (no rows in timeseries.csv, so in the tables only): "
+                  + ", ".join(f"`{r.path}` ({r.info.get('status', '?')})" for r in empty), ""]
+    lines += [
+             "## Runs (paper Tables 2-3)", "",
              "## Runs (paper Tables 2-3)", "",
              _table(rows, [("run", "run", ""), ("dp", "dp (m)", "g"), ("fluid", "fluid particles", "d"),
                            ("boundary", "boundary particles", "d"), ("t", "simulated (s)", "g"),
@@ -188,6 +198,10 @@ def write_report(run_dirs: list[str | Path], out: str | Path) -> Path:
     page = out / "report.md"
     page.write_text("\n".join(lines), encoding="utf-8")
     return page
+
+
+def _has_rows(r) -> bool:
+    return len(r.timeseries) > 0 and "e_total" in r.timeseries
 
 
 def ts_has(r, col: str) -> bool:

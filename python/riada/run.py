@@ -17,7 +17,9 @@ from __future__ import annotations
 import contextlib
 import json
 import math
+import os
 import platform
+import shutil
 import signal
 import threading
 import time
@@ -32,7 +34,8 @@ from .case import Case, CaseError
 from .case.fingerprint import run_fingerprint
 from .post import front_position
 from .io import PvdSeries, RunDir, TimeSeriesWriter, read_checkpoint, write_checkpoint, write_particles
-from .errors import RunInterrupted, SimulationError
+from .errors import DamagedRunFile, RunInterrupted, RunWriteError, SimulationError, write_error
+from .io.checkpoint import checkpoint_time, previous_path
 
 if TYPE_CHECKING:
     from .simulation import Simulation
@@ -107,8 +110,10 @@ class Runner:
         data = {"velocity": f["velocity"], "density": f["density"], "pressure": f["pressure"],
                 "id": np.arange(self.sim.n_fluid, dtype=np.int64)}
         name = self.dir.frame(self.frame)
-        write_particles(name, f["position"], data)
-        self.pvd.add(self.sim.time, str(name.relative_to(self.dir.path)))
+        with _writing(name):
+            write_particles(name, f["position"], data)
+        with _writing(self.dir.pvd):
+            self.pvd.add(self.sim.time, str(name.relative_to(self.dir.path)))
         self.frame += 1
 
     def _write_row(self, wall_s: float) -> None:
@@ -120,19 +125,22 @@ class Runner:
         if self.floor is not None:
             d["front_x"] = front_position(self.sim.fields["position"], dp, floor=self.floor)
         d["wall_s"] = round(wall_s, 3)
-        self.series.write(d)
+        with _writing(self.series.path):
+            self.series.write(d)
 
     def _drain_probes(self) -> None:
         if self.probes is None:
             return
-        for row in self.sim.take_probe_samples():
-            self.probes.write(dict(zip(self.probes.columns, row.tolist())))
+        with _writing(self.probes.path):
+            for row in self.sim.take_probe_samples():
+                self.probes.write(dict(zip(self.probes.columns, row.tolist())))
 
     def _checkpoint(self, wall_s: float) -> None:
         self.pairs.append(self.sim.count_pairs())  # for interactions/s (paper Tables 2-3)
-        write_checkpoint(self.dir.checkpoint, self.sim.get_state(), self._meta(wall_s))
+        with _writing(self.dir.checkpoint):
+            write_checkpoint(self.dir.checkpoint, self.sim.get_state(), self._meta(wall_s))
 
-    def _info(self, status: str, wall_s: float, steps0: int, t0: float, message: str = "") -> dict:
+    def _info(self, status: str, wall_s: float, steps0: int, t0: float, message: str = "", write: bool = True) -> dict:
         d = self.sim.diagnostics
         steps = d.steps - steps0
         info = {
@@ -148,7 +156,9 @@ class Runner:
             # fluid-fluid pairs within 2h + fluid-wall pairs within r0, mean over this segment's checkpoints
             "pairs_mean": float(np.mean(self.pairs)) if self.pairs else None,
         }
-        self.dir.write_info(info)
+        if write:
+            with _writing(self.dir.run_json):
+                self.dir.write_info(info)
         return info
 
     # ---- the loop ----
@@ -164,8 +174,10 @@ class Runner:
         wall_before = 0.0
         if resume:
             if rd.path.is_dir():
-                held.enter_context(rd.lock())
-            wall_before = self._resume()
+                with _writing(rd.lock_file):
+                    held.enter_context(rd.lock())
+            wall_before = self._resume(previous=resume == "previous")
+            existed = True
         else:
             if rd.holds_a_run():
                 raise CaseError(f"{rd.path} already holds a run: pass --resume to continue it, "
@@ -178,21 +190,25 @@ class Runner:
                     raise RunInterrupted(f"interrupted while settling, before t = 0: nothing was written to "
                                          f"{rd.path}; run the same command again to start over") from None
                 wall_before += time.perf_counter() - t_settle
-            rd.create()
-            held.enter_context(rd.lock())
+            existed = rd.path.exists()
+            with _writing(rd.path):
+                rd.create()
+                held.enter_context(rd.lock())
             if rd.holds_a_run():  # another run got here first
                 raise CaseError(f"{rd.path} already holds a run: pass --resume to continue it, "
                                 "or choose another output folder")
-            rd.write_case(self.resolved)
-            if out.walls and len(sim.walls[0]):
-                write_particles(rd.walls, sim.walls[0], {"normal": sim.walls[1]})
-            if out.walls and sim.n_dummy:
-                write_particles(rd.dummies, sim.dummies, {})
-            self.pvd = PvdSeries(rd.pvd)
-            self.frame = 0
-            self.e0 = sim.diagnostics.e_total
-        self.series = TimeSeriesWriter(rd.timeseries, TIMESERIES_COLUMNS)
-        self.probes = None
+            try:
+                self._start_folder()
+            except RunWriteError as e:
+                self._discard(e, existed)
+        self.series = self.probes = None
+        try:
+            with _writing(rd.timeseries):
+                self.series = TimeSeriesWriter(rd.timeseries, TIMESERIES_COLUMNS)
+        except RunWriteError as e:
+            if resume:
+                raise
+            self._discard(e, existed)
         if out.probes:
             from .case.build import wall_spacing_near
 
@@ -202,21 +218,26 @@ class Runner:
                            radius=[p.radius or case.physics.dp for p in out.probes],
                            wall_spacing=[wall_spacing_near(case, built, p.at) for p in out.probes],
                            normals=[p.normal for p in out.probes])
-            self.probes = TimeSeriesWriter(rd.probes, ["t"] + [f"p_{p.name}" for p in out.probes])
+            with _writing(rd.probes):
+                self.probes = TimeSeriesWriter(rd.probes, ["t"] + [f"p_{p.name}" for p in out.probes])
         steps0, t0 = sim.diagnostics.steps, sim.time
         start = time.perf_counter()
         self.segment_wall = 0.0
         wall = lambda: wall_before + (time.perf_counter() - start)  # noqa: E731
+        if not resume:
+            try:  # the state at t = 0, up to the first checkpoint: the folder holds a run from then on
+                self._write_frame()
+                self._write_row(wall())
+                self._checkpoint(wall())
+            except RunWriteError as e:
+                self._close_series()
+                self._discard(e, existed)
         status, message = "finished", ""
         # SIGTERM (a scheduler, `kill`) ends the run as Ctrl-C does: checkpoint, status, exit.
         # Python runs the handler between engine calls, i.e. at the next output event.
         on_main = threading.current_thread() is threading.main_thread()
         old_term = signal.signal(signal.SIGTERM, _raise_terminated) if on_main else None
         try:
-            if not resume:
-                self._write_frame()
-                self._write_row(wall())
-                self._checkpoint(wall())
             self._info("running", wall(), steps0, t0)
             advanced = False
             while sim.time < self.t_end * (1 - _EPS):
@@ -252,18 +273,63 @@ class Runner:
             status, message = "failed", str(e)
         except _Escaped as e:
             status, message = "escaped", str(e)
+        except RunWriteError as e:
+            status, message = "io_error", self._kept(e)
         except (KeyboardInterrupt, _Terminated) as e:
-            self._checkpoint(wall())
             how = "terminated (SIGTERM)" if isinstance(e, _Terminated) else "interrupted"
-            status, message = "interrupted", f"{how} at t = {sim.time:.6g} s; checkpoint written"
+            try:
+                self._checkpoint(wall())
+                status, message = "interrupted", f"{how} at t = {sim.time:.6g} s; checkpoint written"
+            except RunWriteError as w:
+                status, message = "interrupted", f"{how} at t = {sim.time:.6g} s; {self._kept(w)}"
         finally:
             if on_main:
                 signal.signal(signal.SIGTERM, old_term)
-            self.series.close()
-            if self.probes is not None:
-                self.probes.close()
+            self._close_series()
         self.segment_wall = time.perf_counter() - start
-        return self._info(status, wall(), steps0, t0, message)
+        try:
+            return self._info(status, wall(), steps0, t0, message)
+        except RunWriteError as e:
+            if status != "io_error":  # the run ended well but its record cannot be written
+                status, message = "io_error", self._kept(e)
+            info = self._info(status, wall(), steps0, t0, message, write=False)
+            info["message"] += " (run.json could not be updated either; it still says \"running\")"
+            return info
+
+    def _start_folder(self) -> None:
+        """What a new run writes before its first step."""
+        sim, rd, out = self.sim, self.dir, self.case.output
+        with _writing(rd.case):
+            rd.write_case(self.resolved)
+        if out.walls and len(sim.walls[0]):
+            with _writing(rd.walls):
+                write_particles(rd.walls, sim.walls[0], {"normal": sim.walls[1]})
+        if out.walls and sim.n_dummy:
+            with _writing(rd.dummies):
+                write_particles(rd.dummies, sim.dummies, {})
+        self.pvd = PvdSeries(rd.pvd)
+        self.frame = 0
+        self.e0 = sim.diagnostics.e_total
+
+    def _close_series(self) -> None:
+        for f in (self.series, self.probes):
+            if f is not None:
+                with contextlib.suppress(OSError):  # a full disk may refuse the buffered rest
+                    f.close()
+
+    def _discard(self, e: RunWriteError, existed: bool):
+        """A write fault before the first checkpoint: nothing to resume from, so leave no
+        half-written folder behind (it would block a rerun)."""
+        self.dir.discard(remove_folder=not existed)
+        raise RunWriteError(f"{e}. Nothing was kept in {self.dir.path}; make room (or choose another --out) "
+                            "and run the same command again") from None
+
+    def _kept(self, e: RunWriteError) -> str:
+        """The message of a run stopped by a write fault: the fault and what is kept."""
+        t = checkpoint_time(self.dir.checkpoint)
+        kept = (f"the last complete checkpoint (t = {t:.6g} s) and every snapshot written are kept; "
+                "make room and continue with --resume" if t is not None else "no checkpoint was completed")
+        return f"stopped at t = {self.sim.time:.6g} s: {e}; {kept}"
 
     def _next(self, interval: float) -> float:
         k = math.floor(self.sim.time / interval * (1 + _EPS) + _EPS) + 1
@@ -273,26 +339,58 @@ class Runner:
         k = round(self.sim.time / interval)
         return k > 0 and abs(self.sim.time - k * interval) <= _EPS * max(1.0, self.sim.time)
 
-    def _resume(self) -> float:
+    def _resume(self, previous: bool = False) -> float:
+        """Put the folder's checkpoint (or, with `previous`, the one before it) into the
+        engine and cut the folder's files back to its time."""
         rd = self.dir
-        if not rd.checkpoint.exists():
-            raise CaseError(f"{rd.path}: no checkpoint.h5 to resume from")
-        state, meta = read_checkpoint(rd.checkpoint)
+        ck, prev = rd.checkpoint, previous_path(rd.checkpoint)
+        if previous:
+            if not prev.exists():
+                raise CaseError(f"{rd.path}: no previous checkpoint ({prev.name}) to resume from")
+            read_checkpoint(prev)  # damaged too: say so before anything is moved
+            with _writing(ck):  # keep the damaged one for inspection; the previous becomes the current
+                if ck.exists():
+                    os.replace(ck, ck.with_name("checkpoint.damaged.h5"))
+                shutil.copy2(prev, ck)
+        if not ck.exists():
+            hint = f"; {prev.name} is there: --resume --previous continues from it" if prev.exists() else ""
+            raise CaseError(f"{rd.path}: no checkpoint.h5 to resume from{hint}")
+        try:
+            state, meta = read_checkpoint(ck)
+        except DamagedRunFile as e:
+            t = checkpoint_time(prev)
+            offer = (f" The previous checkpoint, {prev.name} (t = {t:.6g} s), is intact: run the same command "
+                     "with --resume --previous to continue from it." if t is not None
+                     else " There is no intact previous checkpoint: the run must start over in another folder.")
+            raise DamagedRunFile(f"{e}.{offer}") from None
         if meta.get("fingerprint") != self.fingerprint:
             raise CaseError(f"{rd.path}: the checkpoint belongs to a different case (or different settings) "
                             f"than the one given: compare with {rd.case}; only run.t_end and run.threads may change")
-        self.sim.set_state(state)
+        try:
+            self.sim.set_state(state)
+        except (ValueError, KeyError) as e:
+            raise DamagedRunFile(f"{ck} does not fit the case's particles ({e})") from None
         self.e0 = meta["e0"]
         self.frame = int(meta["frame"])
-        TimeSeriesWriter.truncate_after(rd.timeseries, self.sim.time)
-        # probe rows are samples at step starts: the one at the checkpoint time itself is taken again
-        TimeSeriesWriter.truncate_after(rd.probes, self.sim.time - 2e-9)
-        self.pvd = PvdSeries.read(rd.pvd)
-        for f in self.pvd.truncate_after(self.sim.time):
-            (rd.path / f).unlink(missing_ok=True)
-        self.pvd.frames = self.pvd.frames[: self.frame]
-        self.pvd.write()
+        with _writing(rd.path):
+            TimeSeriesWriter.truncate_after(rd.timeseries, self.sim.time)
+            # probe rows are samples at step starts: the one at the checkpoint time itself is taken again
+            TimeSeriesWriter.truncate_after(rd.probes, self.sim.time - 2e-9)
+            self.pvd = PvdSeries.read(rd.pvd)
+            for f in self.pvd.truncate_after(self.sim.time):
+                (rd.path / f).unlink(missing_ok=True)
+            self.pvd.frames = self.pvd.frames[: self.frame]
+            self.pvd.write()
         return float(meta.get("wall_s", 0.0))
+
+
+@contextlib.contextmanager
+def _writing(what: Path):
+    """An OSError while writing `what` becomes a RunWriteError naming it and why."""
+    try:
+        yield
+    except OSError as e:
+        raise write_error(e, str(what)) from None
 
 
 class _Terminated(BaseException):

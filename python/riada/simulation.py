@@ -166,11 +166,15 @@ class Simulation:
         sim.built = p
         return sim
 
-    def run(self, out, t_end: float | None = None, resume: bool = False, callback=None) -> dict:
+    def run(self, out, t_end: float | None = None, resume: bool | str = False, callback=None) -> dict:
         """Run to `t_end` (default the case's run.t_end), writing the run folder `out`
         (snapshots, time series, checkpoints: riada.run). `resume` continues from the
-        folder's last checkpoint. `callback(progress)` is called after every output
-        event. Returns the run.json contents; its "status" says how the run ended."""
+        folder's last checkpoint; `resume="previous"` from the one before it, when the
+        last is damaged. `callback(progress)` is called after every output event.
+        Returns the run.json contents; its "status" says how the run ended ("io_error":
+        the folder could not be written on, the last complete checkpoint is kept).
+        Raises RunWriteError when the folder cannot be written before the run starts,
+        DamagedRunFile when the checkpoint to resume from cannot be read."""
         if self.case is None:
             raise ValueError("run() writes a case's outputs: build the simulation with Simulation.from_case")
         from .run import Runner

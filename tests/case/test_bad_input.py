@@ -62,7 +62,7 @@ def test_threads_beyond_the_machine_are_refused_before_the_engine_starts():
     ("fluid.kind=box", "fluid is a list (give an index, e.g. fluid.0.kind)"),
     ("physics.dp.x=1", "physics.dp is not a table"),
     ("fluid.\u00b2=1", "fluid is a list"),
-    ("fluid.7.lo=[0, 0]", "fluid.7 does not exist"),
+    ("fluid.7.lo=[0, 0]", "fluid.7: does not exist"),
     ("=1", "is not a key"),
     ("physics..dp=1", "is not a key"),
     ("physics", "expected key=value"),

@@ -108,22 +108,33 @@ def _short(v) -> str:
     return r if len(r) <= MAX_SHOWN else r[: MAX_SHOWN - 25] + f"... ({len(r)} characters)"
 
 
-def _depth(v, limit: int) -> int:
-    """Nesting depth of tables and arrays, counted without recursion, up to limit + 1."""
-    deepest, todo = 0, [(v, 1)]
+def _depth(v, limit: int) -> tuple[int, str]:
+    """Nesting depth of tables and arrays, counted without recursion, up to limit + 1,
+    and the key path where the deepest (or first too deep) node sits."""
+    deepest, where, todo = 0, "", [(v, 1, "")]
     while todo:
-        node, d = todo.pop()
+        node, d, path = todo.pop()
         if isinstance(node, (dict, list)):
-            deepest = max(deepest, d)
+            if d > deepest:
+                deepest, where = d, path
             if d > limit:
-                return d
-            todo.extend((c, d + 1) for c in (node.values() if isinstance(node, dict) else node))
-    return deepest
+                return d, path
+            items = node.items() if isinstance(node, dict) else enumerate(node)
+            todo.extend((c, d + 1, f"{path}[{k}]" if isinstance(k, int) else (f"{path}.{k}" if path else str(k)))
+                        for k, c in items)
+    return deepest, where
 
 
 def _check_depth(raw, source: str) -> None:
-    if _depth(raw, MAX_DEPTH) > MAX_DEPTH:
-        raise CaseError(f"{source}: tables or arrays nested more than {MAX_DEPTH} deep; a case needs at most 4")
+    d, where = _depth(raw, MAX_DEPTH)
+    if d > MAX_DEPTH:
+        raise CaseError(f"{source}: {_short_key(where)}: tables or arrays nested more than {MAX_DEPTH} deep; "
+                        "a case needs at most 4")
+
+
+def _short_key(path: str) -> str:
+    """A key path cut to where the nesting stops meaning anything."""
+    return path if len(path) <= MAX_SHOWN else path[:MAX_SHOWN] + "..."
 
 
 def _parse_value(text: str):
@@ -150,14 +161,14 @@ def apply_overrides(raw: dict, overrides: list[str] | None, source: str = "--set
         for i, part in enumerate(parts[:-1]):
             where = ".".join(map(str, parts[: i + 1]))
             if isinstance(part, int) and not (isinstance(node, list) and part < len(node)):
-                raise CaseError(f"{source} {shown}: {where} does not exist")
+                raise CaseError(f"{source} {shown}: {where}: does not exist")
             if not isinstance(part, int) and not isinstance(node, dict):
                 raise CaseError(f"{source} {shown}: {'.'.join(map(str, parts[:i])) or 'the case'} is not a table, "
                                 f"so it has no key {part!r}")
             node = node[part] if isinstance(part, int) else node.setdefault(part, {})
         last = parts[-1]
         if isinstance(last, int) and not (isinstance(node, list) and last < len(node)):
-            raise CaseError(f"{source} {shown}: index {last} does not exist")
+            raise CaseError(f"{source} {shown}: {key.strip()}: index {last} does not exist")
         if not isinstance(last, int) and not isinstance(node, dict):
             where = ".".join(map(str, parts[:-1]))
             kind = "a list (give an index, e.g. " + f"{where}.0.{last})" if isinstance(node, list) else "not a table"

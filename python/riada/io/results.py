@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import io
 import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
 import pandas as pd
 
+from ..errors import DamagedRunFile
 from .rundir import RunDir
 from .vtk import PvdSeries, read_particles
 
@@ -31,11 +33,37 @@ class RunResult:
 
 
 def read_run(path: str | Path) -> RunResult:
+    """The run folder `path` read back. A file that is there but cannot be read raises
+    DamagedRunFile naming it; a missing or empty time series reads as an empty table
+    (a run stopped before its first row)."""
     rd = RunDir(path)
     if not rd.run_json.exists():
         raise FileNotFoundError(f"{rd.path}: not a riada run folder (no run.json)")
-    case = tomllib.loads(rd.case.read_text(encoding="utf-8")) if rd.case.exists() else {}
-    ts = pd.read_csv(rd.timeseries) if rd.timeseries.exists() else pd.DataFrame()
+    info = rd.read_info()
+    try:
+        case = tomllib.loads(rd.case.read_text(encoding="utf-8")) if rd.case.exists() else {}
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
+        raise DamagedRunFile(f"{rd.case} is damaged ({e})") from None
     frames = [(t, rd.path / f) for t, f in PvdSeries.read(rd.pvd).frames]
-    probes = pd.read_csv(rd.probes) if rd.probes.exists() else None
-    return RunResult(rd.path, rd.read_info(), case, ts, frames, probes)
+    ts = _read_csv(rd.timeseries)
+    probes = _read_csv(rd.probes) if rd.probes.exists() else None
+    return RunResult(rd.path, info, case, ts if ts is not None else pd.DataFrame(), frames, probes)
+
+
+def _read_csv(path: Path) -> pd.DataFrame | None:
+    """A run's CSV; a last row cut short (a kill or a full disk mid-row: every row is
+    written whole with its line end) is dropped."""
+    if not path.exists():
+        return None
+    raw = path.read_bytes()
+    if raw and not raw.endswith(b"\n"):
+        raw = raw[: raw.rfind(b"\n") + 1]
+    try:
+        df = pd.read_csv(io.BytesIO(raw), on_bad_lines="skip")
+    except pd.errors.EmptyDataError:
+        return pd.DataFrame()
+    except (pd.errors.ParserError, UnicodeDecodeError, ValueError) as e:
+        raise DamagedRunFile(f"{path} is damaged ({e})") from None
+    if "t" not in df.columns:
+        raise DamagedRunFile(f"{path} is damaged: its header has no t column")
+    return df.dropna(subset=["t"]).reset_index(drop=True)

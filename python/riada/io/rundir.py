@@ -9,6 +9,8 @@
     DIR/walls.vtu            the wall particles, once
     DIR/dummies.vtu          the dummy wall particles, once (physics.boundary = "dummy_adami2012")
     DIR/checkpoint.h5        the last checkpoint (state + bookkeeping), for --resume
+    DIR/checkpoint.prev.h5   the one before it, kept until the next is complete
+                             (--resume --previous, if checkpoint.h5 is damaged)
     DIR/.lock                held (flock) by the process running in the folder, so that
                              two runs or resumes cannot write it at once; the OS lets go
                              of it when that process ends, however it ends
@@ -18,11 +20,12 @@ from __future__ import annotations
 
 import json
 import os
-from contextlib import contextmanager
+from contextlib import contextmanager, suppress
 from pathlib import Path
 
 import tomli_w
 
+from ..errors import DamagedRunFile
 from .atomic import write_text_atomic
 
 
@@ -51,6 +54,7 @@ class RunDir:
     walls = property(lambda self: self.path / "walls.vtu")
     dummies = property(lambda self: self.path / "dummies.vtu")
     checkpoint = property(lambda self: self.path / "checkpoint.h5")
+    previous_checkpoint = property(lambda self: self.path / "checkpoint.prev.h5")
     lock_file = property(lambda self: self.path / ".lock")
 
     @contextmanager
@@ -97,7 +101,23 @@ class RunDir:
         return self.frames / f"frame_{k:06d}.vtu"
 
     def holds_a_run(self) -> bool:
-        return any(p.exists() for p in (self.case, self.run_json, self.timeseries, self.checkpoint, self.pvd))
+        return any(p.exists() for p in (self.case, self.run_json, self.timeseries, self.checkpoint,
+                                         self.previous_checkpoint, self.pvd))
+
+    def discard(self, remove_folder: bool) -> None:
+        """Remove what a new run wrote before its first checkpoint (a write fault there
+        leaves nothing to resume from, and the half-written folder would block a rerun)."""
+        for p in (self.case, self.run_json, self.timeseries, self.probes, self.pvd, self.walls, self.dummies,
+                  self.checkpoint, self.lock_file):
+            p.unlink(missing_ok=True)
+        if self.frames.is_dir():
+            for f in self.frames.glob("frame_*.vtu"):
+                f.unlink()
+            with suppress(OSError):
+                self.frames.rmdir()
+        if remove_folder:
+            with suppress(OSError):  # not empty: the user's own files stay
+                self.path.rmdir()
 
     def create(self) -> None:
         self.path.mkdir(parents=True, exist_ok=True)
@@ -112,7 +132,14 @@ class RunDir:
     def read_info(self) -> dict:
         """run.json; a "running" status whose process is gone (nobody holds the lock: it
         was killed, the machine stopped, the disk filled) reads as "stopped"."""
-        info = json.loads(self.run_json.read_text(encoding="utf-8"))
+        try:
+            info = json.loads(self.run_json.read_text(encoding="utf-8"))
+            if not isinstance(info, dict):
+                raise ValueError("not a JSON object")
+        except (ValueError, UnicodeDecodeError) as e:  # JSONDecodeError is a ValueError
+            hint = ("; checkpoint.h5 is there: --resume rewrites run.json" if self.checkpoint.exists()
+                    else "")
+            raise DamagedRunFile(f"{self.run_json} is damaged ({e}){hint}") from None
         if info.get("status") == "running" and not self.in_use():
             info["status"] = "stopped"
             info["message"] = ("the run's process ended without writing a final status (killed, the machine "

@@ -42,9 +42,9 @@ class TimeSeriesWriter:
         keep = []
         for r in body:
             try:
-                if float(r[i]) <= t + tol:
+                if len(r) == len(header) and float(r[i]) <= t + tol:
                     keep.append(r)
-            except (ValueError, IndexError):  # a row cut short by a kill
+            except (ValueError, IndexError):  # a row cut short by a kill or a full disk
                 pass
         with atomic_path(path) as tmp, tmp.open("w", newline="", encoding="utf-8") as fh:
             w = csv.writer(fh)

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import DamagedRunFile
 from .atomic import atomic_path, write_text_atomic
 
 
@@ -50,8 +51,12 @@ class PvdSeries:
     def read(cls, path: str | Path) -> "PvdSeries":
         s = cls(path)
         if s.path.exists():
-            root = ET.parse(s.path).getroot()
-            s.frames = [(float(e.get("timestep")), e.get("file")) for e in root.iter("DataSet")]
+            try:
+                root = ET.parse(s.path).getroot()
+                s.frames = [(float(e.get("timestep")), str(e.get("file"))) for e in root.iter("DataSet")]
+            except (ET.ParseError, TypeError, ValueError) as e:
+                raise DamagedRunFile(f"{s.path} is damaged ({e}); the snapshots themselves are in "
+                                     f"{s.path.parent / 'particles'}") from None
         return s
 
     def add(self, t: float, file: str) -> None:
