@@ -199,10 +199,11 @@ void bind_solver(nb::module_& m, const char* name) {
           "wall_spacing"_a = std::vector<double>{}, "normals"_a = nb::none())
       .def(
           "set_dummy_walls",
-          [](S& s, InReal2 pos, InReal2 nrm) {
-            s.set_dummy_walls(soa(pos, Dim, "dummy wall positions"), soa(nrm, Dim, "dummy wall normals"));
+          [](S& s, InReal2 pos, InReal2 nrm, std::optional<InReal2> ghost) {
+            s.set_dummy_walls(soa(pos, Dim, "dummy wall positions"), soa(nrm, Dim, "dummy wall normals"),
+                              ghost ? soa(*ghost, Dim, "dummy ghost nodes") : std::vector<Real>{});
           },
-          "pos"_a, "normal"_a)
+          "pos"_a, "normal"_a, "ghost"_a = nb::none())
       .def_prop_ro("n_dummy", &S::n_dummy)
       .def_prop_ro("boundary", &S::boundary)
       .def("dummy_pos", [](S& s) {

@@ -83,12 +83,17 @@ void Solver<Dim, Kernel, B>::set_params(const SolverParams& p) {
 }
 
 template <int Dim, class Kernel, backend::Backend B>
-void Solver<Dim, Kernel, B>::set_dummy_walls(std::vector<Real> pos, std::vector<Real> normal) {
-  require(dummy_walls(), "set_dummy_walls: the wall model (boundary) is not dummy_adami2012");
+void Solver<Dim, Kernel, B>::set_dummy_walls(std::vector<Real> pos, std::vector<Real> normal,
+                                             std::vector<Real> ghost) {
+  require(dummy_walls(), "set_dummy_walls: the wall model (boundary) has no dummy particles");
   require(pos.size() % Dim == 0, "dummy wall positions: size is not a multiple of dim");
   require(normal.size() == pos.size(), "dummy wall normals: one per dummy particle");
+  if (p_.boundary == Boundary::mdbc_english2022)
+    require(ghost.size() == pos.size(), "mdbc_english2022: one ghost node per dummy particle");
+  else
+    require(ghost.empty(), "ghost nodes go with boundary = mdbc_english2022 only");
   require(probes_.size() == 0, "set_dummy_walls: call it before set_probes");
-  bd_.set_dummies(grid_, std::move(pos), std::move(normal), p_.rho0);
+  bd_.set_dummies(grid_, std::move(pos), std::move(normal), p_.rho0, std::move(ghost));
   ++version_;
 }
 

@@ -21,7 +21,10 @@ void Solver<Dim, Kernel, B>::compute_stage_fields() {
   const Real* rho = fl_.rho.data();
   Real* out = fl_.prho2.data();
   B::parallel_for(fl_.n_active, RIADA_LAMBDA(std::int64_t i) { out[i] = physics::p_over_rho2(eos.pressure(rho[i]), rho[i]); });
-  if (bd_.nd > 0) {  // dummy walls: p_w from the fluid of this stage (the cell lists are fresh)
+  if (bd_.nd > 0 && p_.boundary == Boundary::mdbc_english2022) {  // rho_w, p_w at the ghost nodes
+    const auto dw = ctx.mdbc_density();
+    B::parallel_for(bd_.nd, RIADA_LAMBDA(std::int64_t w) { dw(static_cast<Index>(w)); });
+  } else if (bd_.nd > 0) {  // dummy walls: p_w from the fluid of this stage (the cell lists are fresh)
     const auto dw = ctx.dummy_pressure();
     B::parallel_for(bd_.nd, RIADA_LAMBDA(std::int64_t w) { dw(static_cast<Index>(w)); });
   }

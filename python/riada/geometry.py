@@ -119,6 +119,18 @@ class Tank:
         nrm /= np.linalg.norm(nrm, axis=1, keepdims=True)
         return pts, nrm
 
+    def ghost_nodes(self, points: np.ndarray, dp: float) -> np.ndarray:
+        """mDBC ghost nodes of dummy particles `points` (English et al. 2022): each one's
+        mirror image through the nearest point of the boundary interface, the tank's
+        inner box shrunk by dp/2 (half-way to the first fluid layer, the effective wall).
+        Behind a face that is a mirror along the face's normal; behind an edge or a
+        corner, through the edge or corner point of the interface."""
+        lo, hi = np.asarray(self.lo, float) + 0.5 * dp, np.asarray(self.hi, float) - 0.5 * dp
+        if self.open_top:
+            hi[-1] = np.inf  # no interface above: the side walls mirror sideways only
+        points = np.asarray(points, float)
+        return 2.0 * np.clip(points, lo, hi) - points
+
     def clear_of_walls(self, points: np.ndarray, clearance: float) -> np.ndarray:
         """Mask of the points inside the tank and farther than `clearance` from every wall."""
         points = np.asarray(points, float)

@@ -111,14 +111,17 @@ class PhysicsParams(Model):
         "the wall bursts they set off, False = the paper (docs/theory/xsph.md)")
     gravity: tuple[float, ...] = Field((0.0, 0.0, -9.81), description="gravity vector (m/s^2), 2 or 3 components; in a case file the default follows dim")
     kernel: KernelName = Field("wendland_c2", description="smoothing kernel")
-    boundary: Literal["lennard_jones", "dummy_adami2012"] = Field(
+    boundary: Literal["lennard_jones", "dummy_adami2012", "mdbc_english2022"] = Field(
         "lennard_jones", description="wall model: 'lennard_jones' = the paper's repulsive wall particles (eq. 6), "
         "which take no part in the density or pressure sums; 'dummy_adami2012' = layers of dummy particles "
         "behind every tank and box face that enter continuity and momentum with the pressure the fluid "
         "extrapolates to them (Adami, Hu & Adams 2012), so that the fluid next to a wall keeps its kernel "
         "support and wall pressures are those of the fluid; the Lennard-Jones force then only acts as a "
         "backstop within r0 = dp/2 of the wall particles, where no fluid comes unless it is punching "
-        "through (docs/theory/walls.md)")
+        "through; 'mdbc_english2022' = the same dummy layers with the density of mDBC (English et al. 2022, "
+        "DualSPHysics' default): each dummy takes the density the fluid around its ghost node (its mirror "
+        "image across the boundary, dp/2 off the face) has there, continued linearly to the dummy by the "
+        "corrected gradient (docs/theory/walls.md)")
     dummy_layers: int | None = Field(
         None, ge=1, le=8, description="dummy walls: lattice layers behind each face, the face's own plane "
         "included; default ceil(2h/dp - 1), enough for the first fluid layer (one dp off the face)")

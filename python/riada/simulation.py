@@ -87,7 +87,7 @@ class Simulation:
 
     def __init__(self, fluid_pos, wall_pos, wall_normal, params: PhysicsParams, fluid_vel=None, fluid_rho=None,
                  domain=None, threads: int | None = None, dummy_pos=None, dummy_normal=None,
-                 backend: str | None = None):
+                 backend: str | None = None, dummy_ghost=None):
         fluid_pos = np.asarray(fluid_pos, dtype=float)
         if fluid_pos.ndim != 2 or fluid_pos.shape[1] not in (2, 3):
             raise ValueError(f"fluid_pos: expected shape (n, 2) or (n, 3), got {fluid_pos.shape}")
@@ -141,7 +141,18 @@ class Simulation:
             nd = len(dummy_pos)
             if dummy_normal.shape != dummy_pos.shape:
                 raise ValueError(f"dummy_normal: expected shape {dummy_pos.shape}, got {dummy_normal.shape}")
-            self._solver.set_dummy_walls(_soa(dummy_pos, dim, nd, "dummy_pos"), _soa(dummy_normal, dim, nd, "dummy_normal"))
+            mdbc = params.boundary == "mdbc_english2022"
+            if mdbc != (dummy_ghost is not None):
+                raise ValueError("dummy_ghost (each dummy's ghost node) goes with boundary = 'mdbc_english2022', "
+                                 + ("and is missing" if mdbc else f"not with {params.boundary!r}"))
+            ghost = None
+            if mdbc:
+                dummy_ghost = np.asarray(dummy_ghost, dtype=float).reshape(-1, dim)
+                if dummy_ghost.shape != dummy_pos.shape:
+                    raise ValueError(f"dummy_ghost: expected shape {dummy_pos.shape}, got {dummy_ghost.shape}")
+                ghost = _soa(dummy_ghost, dim, nd, "dummy_ghost")
+            self._solver.set_dummy_walls(_soa(dummy_pos, dim, nd, "dummy_pos"), _soa(dummy_normal, dim, nd, "dummy_normal"),
+                                         ghost)
         self._diag = self._read_diagnostics()
         self.case = None  # set by from_case
 
@@ -159,7 +170,8 @@ class Simulation:
         try:
             sim = cls(p.fluid_pos, p.wall_pos, p.wall_normal, case.physics, fluid_vel=p.fluid_vel,
                       fluid_rho=p.fluid_rho, domain=p.domain, threads=threads or case.run.threads,
-                      dummy_pos=p.dummy_pos, dummy_normal=p.dummy_normal, backend=backend)
+                      dummy_pos=p.dummy_pos, dummy_normal=p.dummy_normal, backend=backend,
+                      dummy_ghost=p.dummy_ghost)
         except ValueError as e:
             raise CaseError(f"case {case.name!r}: {e}") from None
         sim.case = case

@@ -83,7 +83,8 @@ class Solver {
   // of positions and of unit normals into the fluid (the wall-load bins). Call before
   // set_probes: wall probes then read the dummies' p_w. Throws if one lies outside the
   // domain box, or if the wall model has no dummies.
-  void set_dummy_walls(std::vector<Real> pos, std::vector<Real> normal);
+  // dummy wall particles (SoA); with mDBC also their ghost nodes (SoA, same order)
+  void set_dummy_walls(std::vector<Real> pos, std::vector<Real> normal, std::vector<Real> ghost = {});
   Boundary boundary() const { return p_.boundary; }
   Index n_dummy() const { return bd_.nd; }
   const Real* dummy_pos() const { return bd_.dpos.data(); }

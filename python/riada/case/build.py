@@ -33,6 +33,7 @@ class Particles:
     domain: tuple[np.ndarray, np.ndarray]
     dummy_pos: np.ndarray | None = None     # physics.boundary = "dummy_adami2012": dummy wall particles
     dummy_normal: np.ndarray | None = None
+    dummy_ghost: np.ndarray | None = None   # physics.boundary = "mdbc_english2022": each dummy's ghost node
     fluid_counts: list[int] = field(default_factory=list)   # per [[fluid]] table
     wall_counts: list[int] = field(default_factory=list)    # per [[walls]] table
     removed: list[int] = field(default_factory=list)        # fluid nodes carved out, per [[fluid]]
@@ -112,7 +113,7 @@ def _build(case: Case) -> Particles:
         wall_pos.append(pos)
         wall_nrm.append(nrm)
         wall_counts.append(len(pos))
-    dummy_pos, dummy_nrm = _dummies(case, tanks, origin) if p.uses_dummies else (None, None)
+    dummy_pos, dummy_nrm, dummy_ghost = _dummies(case, tanks, origin) if p.uses_dummies else (None, None, None)
     wall_pos = np.concatenate(wall_pos) if wall_pos else np.zeros((0, dim))
     wall_nrm = np.concatenate(wall_nrm) if wall_nrm else np.zeros((0, dim))
     # tanks and boxes are carved analytically; STL walls by distance to their particles
@@ -197,7 +198,7 @@ def _build(case: Case) -> Particles:
         rng = np.random.default_rng(case.run.perturb_seed)
         fluid_vel = fluid_vel + rng.uniform(-case.run.perturb_velocity, case.run.perturb_velocity, fluid_vel.shape)
     return Particles(fluid_pos, fluid_vel, np.concatenate(frho), wall_pos, wall_nrm, domain, dummy_pos, dummy_nrm,
-                     counts, wall_counts, removed)
+                     dummy_ghost, counts, wall_counts, removed)
 
 
 def _check_coincident(blocks: list[np.ndarray], origin, dp: float) -> None:
@@ -238,31 +239,54 @@ def _check_clear_of_walls(fluid_pos: np.ndarray, counts: list[int], wall_pos: np
                         f"particles, e.g. at {np.round(fluid_pos[a], 6).tolist()}; move the block off the wall")
 
 
-def _dummies(case: Case, tanks, origin) -> tuple[np.ndarray, np.ndarray]:
+def _dummies(case: Case, tanks, origin) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
     """Dummy wall particles of every tank and solid box (physics.boundary =
-    "dummy_adami2012"): the lattice nodes on their faces and behind them. A node two
-    items share (a box standing on a tank's floor) is kept once. STL walls have no
-    lattice to fill behind them. `origin`: the fluid lattice's anchor (_build)."""
+    "dummy_adami2012" or "mdbc_english2022"): the lattice nodes on their faces and
+    behind them, their normals and, for mDBC, their ghost nodes. A node two items share
+    (a box standing on a tank's floor) is kept once, with the ghost node of the first.
+    STL walls have no lattice to fill behind them. `origin`: the fluid lattice's anchor
+    (_build)."""
     p = case.physics
     dp, layers = p.dp, p.resolved_dummy_layers
     tank_of = dict(tanks)
-    pos, nrm = [], []
+    pos, nrm, ghost = [], [], []
     for i, w in enumerate(case.walls):
         if isinstance(w, TankWalls):
             q, n = tank_of[i].dummy_particles(dp, layers)
+            g = tank_of[i].ghost_nodes(q, dp)
         elif isinstance(w, SolidBox):
             q, n = _solid_box_dummies(w, dp, layers, origin)
+            g = _solid_box_ghosts(w, q, dp, floors=[t.lo[-1] for t in tank_of.values()])
         else:
             raise CaseError(f"walls[{i}]: physics.boundary = {p.boundary!r} supports tanks and solid boxes, "
                             "not STL walls (use boundary = 'lennard_jones')")
         pos.append(q)
         nrm.append(n)
+        ghost.append(g)
+    mdbc = p.boundary == "mdbc_english2022"
     if not pos:
-        return np.zeros((0, case.dim)), np.zeros((0, case.dim))
-    pos, nrm = np.concatenate(pos), np.concatenate(nrm)
+        return np.zeros((0, case.dim)), np.zeros((0, case.dim)), np.zeros((0, case.dim)) if mdbc else None
+    pos, nrm, ghost = np.concatenate(pos), np.concatenate(nrm), np.concatenate(ghost)
     _, first = np.unique(np.round(pos / dp).astype(np.int64), axis=0, return_index=True)
     first.sort()
-    return pos[first], nrm[first]
+    return pos[first], nrm[first], ghost[first] if mdbc else None
+
+
+def _solid_box_ghosts(s: SolidBox, points: np.ndarray, dp: float, floors=()) -> np.ndarray:
+    """mDBC ghost nodes of the dummies inside a solid box: each one mirrored across the
+    boundary interface, the box grown by dp/2, through its nearest wetted face (a dummy
+    as near to two faces, on the diagonal of a convex edge, through the edge). A bottom
+    face standing on a tank's floor (within dp/2 of it) is not wetted: nothing mirrors
+    through it into the floor."""
+    lo, hi = np.asarray(s.lo, float) - 0.5 * dp, np.asarray(s.hi, float) + 0.5 * dp
+    d_lo, d_hi = points - lo, hi - points  # depth behind each face of the interface, >= 0
+    if any(s.lo[-1] <= f + 0.5 * dp for f in floors):
+        d_lo[:, -1] = np.inf
+    depth = np.minimum(d_lo, d_hi)
+    nearest = depth <= depth.min(axis=1, keepdims=True) + 1e-6 * dp
+    out_lo = nearest & (d_lo <= d_hi)
+    out_hi = nearest & ~out_lo
+    return points - 2.0 * np.where(out_lo, d_lo, 0.0) + 2.0 * np.where(out_hi, d_hi, 0.0)
 
 
 def _solid_box_dummies(s: SolidBox, dp: float, layers: int, origin) -> tuple[np.ndarray, np.ndarray]:

@@ -2,9 +2,10 @@
 // sorted by cell once (neighbors/wall_walk.hpp):
 //  * wall particles on the wall faces: the Lennard-Jones repulsion of paper eq. 6, the
 //    wall-side check and the wall loads (with dummy walls, a backstop);
-//  * with Boundary::dummy_adami2012, dummy particles filling the solid behind the faces
-//    on the fluid lattice, with the pressure p_w and density rho_w the fluid
-//    extrapolates to them each stage (interactions/dummy_pressure.hpp).
+//  * with Boundary::dummy_adami2012 or mdbc_english2022, dummy particles filling the solid
+//    behind the faces on the fluid lattice, with the pressure p_w and density rho_w the
+//    fluid extrapolates to them each stage (interactions/dummy_pressure.hpp, or from each
+//    dummy's ghost node, interactions/mdbc_density.hpp).
 #pragma once
 
 #include <cstdint>
@@ -23,10 +24,12 @@ namespace riada::solver {
 
 // Fixed particles sorted by cell, on the host (once, at set-up): pos and normal (Dim
 // blocks of n) are permuted in place; cell_start gets the cell runs and nrm the
-// quantized normals. Throws if one lies outside the domain box (`what` names them).
+// quantized normals; `more` (Dim blocks of n, or empty) is permuted with them. Throws if
+// one lies outside the domain box (`what` names them).
 template <int Dim>
 void sort_fixed(const neighbors::CellGrid<Dim>& grid, const char* what, std::vector<Real>& pos,
-                std::vector<Real>& normal, std::vector<Index>& cell_start, std::vector<std::int8_t>& nrm) {
+                std::vector<Real>& normal, std::vector<Index>& cell_start, std::vector<std::int8_t>& nrm,
+                std::vector<Real>* more = nullptr) {
   using H = backend::Serial;
   const Index n = static_cast<Index>(pos.size() / Dim);
   std::vector<Index> key(n), perm(n), slot(n);
@@ -49,6 +52,7 @@ void sort_fixed(const neighbors::CellGrid<Dim>& grid, const char* what, std::vec
     std::vector<Real> tmp(n);
     permute<H>(pos, perm.data(), n, tmp.data());
     permute<H>(normal, perm.data(), n, tmp.data());
+    if (more && !more->empty()) permute<H>(*more, perm.data(), n, tmp.data());
   }
   nrm.resize(normal.size());
   for (std::size_t k = 0; k < normal.size(); ++k) nrm[k] = particles::quantize_normal(normal[k]);
@@ -64,9 +68,10 @@ struct BoundaryStore {
   Buf<Real> wpos;
   Buf<std::int8_t> wnrm;  // particles::quantize_normal, SoA
   Buf<Index> wcell_start;
-  // dummy particles, sorted by cell once; p_w and rho_w per stage
+  // dummy particles, sorted by cell once; p_w and rho_w per stage; with mDBC, the ghost
+  // node of each (same order)
   Index nd = 0;
-  Buf<Real> dpos, dp_w, drho_w;
+  Buf<Real> dpos, dp_w, drho_w, dghost;
   Buf<std::int8_t> dnrm;
   Buf<Index> dcell_start;
 
@@ -75,8 +80,9 @@ struct BoundaryStore {
     nb = sorted_upload(grid, "wall", std::move(pos), std::move(normal), wpos, wnrm, wcell_start);
   }
   void set_dummies(const neighbors::CellGrid<Dim>& grid, std::vector<Real> pos, std::vector<Real> normal,
-                   double rho0) {
-    nd = sorted_upload(grid, "dummy wall", std::move(pos), std::move(normal), dpos, dnrm, dcell_start);
+                   double rho0, std::vector<Real> ghost = {}) {
+    nd = sorted_upload(grid, "dummy wall", std::move(pos), std::move(normal), dpos, dnrm, dcell_start, &ghost);
+    dghost = B::upload(std::move(ghost));
     dp_w.assign(nd, Real(0));
     drho_w.assign(nd, Real(rho0));
   }
@@ -96,10 +102,10 @@ struct BoundaryStore {
 
   static Index sorted_upload(const neighbors::CellGrid<Dim>& grid, const char* what, std::vector<Real> pos,
                              std::vector<Real> normal, Buf<Real>& out_pos, Buf<std::int8_t>& out_nrm,
-                             Buf<Index>& out_start) {
+                             Buf<Index>& out_start, std::vector<Real>* more = nullptr) {
     std::vector<Index> start;
     std::vector<std::int8_t> nrm;
-    sort_fixed<Dim>(grid, what, pos, normal, start, nrm);
+    sort_fixed<Dim>(grid, what, pos, normal, start, nrm, more);
     const Index n = static_cast<Index>(pos.size() / Dim);
     out_pos = B::upload(std::move(pos));
     out_nrm = B::upload(std::move(nrm));
@@ -109,7 +115,8 @@ struct BoundaryStore {
 
   std::size_t bytes() const {
     auto b = [](const auto& v) { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
-    return b(wpos) + b(wnrm) + b(wcell_start) + b(dpos) + b(dp_w) + b(drho_w) + b(dnrm) + b(dcell_start);
+    return b(wpos) + b(wnrm) + b(wcell_start) + b(dpos) + b(dp_w) + b(drho_w) + b(dnrm) + b(dcell_start) +
+           b(dghost);
   }
 };
 

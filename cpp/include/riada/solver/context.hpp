@@ -6,6 +6,7 @@
 
 #include "riada/config.hpp"
 #include "riada/interactions/dummy_pressure.hpp"
+#include "riada/interactions/mdbc_density.hpp"
 #include "riada/interactions/probe.hpp"
 #include "riada/interactions/wall_loads.hpp"
 #include "riada/interactions/wall_probe.hpp"
@@ -32,6 +33,7 @@ struct Context {
   particles::BoundaryView<Dim> wall, dummy;
   const Index *wall_cell_start, *dummy_cell_start;
   Real *dummy_p, *dummy_rho;        // p_w, rho_w of the last stage
+  const Real* dummy_ghost;          // mDBC: the dummies' ghost nodes
   Vec<Dim> gravity;
   Real mass, dummy_p_min;
 
@@ -52,6 +54,7 @@ struct Context {
     c.dummy_cell_start = bd.dcell_start.empty() ? nullptr : bd.dcell_start.data();
     c.dummy_p = bd.dp_w.data();
     c.dummy_rho = bd.drho_w.data();
+    c.dummy_ghost = bd.dghost.empty() ? nullptr : bd.dghost.data();
     for (int d = 0; d < Dim; ++d) c.gravity[d] = Real(p.gravity[d]);
     c.mass = Real(mass);
     c.dummy_p_min = Real(p.dummy_p_min);
@@ -72,6 +75,10 @@ struct Context {
     dw.p_out = dummy_p;
     dw.rho_out = dummy_rho;
     return dw;
+  }
+  // mDBC: rho_w, p_w of the dummies from the fluid around their ghost nodes
+  interactions::MdbcDensity<Dim, Kernel, Walk> mdbc_density() const {
+    return {kernel, eos, grid, cell_start, fluid, dummy, dummy_ghost, mass, dummy_p_min, dummy_p, dummy_rho};
   }
   interactions::WallLoads<Dim, Walk> wall_loads() const { return {lj, grid, wall_cell_start, fluid, wall, mass}; }
   interactions::DummyWallLoads<Dim, Kernel, Walk> dummy_wall_loads() const {

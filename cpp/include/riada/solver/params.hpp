@@ -15,9 +15,10 @@ namespace riada {
 #define RIADA_DENSITY_FILTERS(X) X(none) X(sigma_clip) X(delta_sph_molteni2009) X(delta_sph_fourtakas2019)
 #define RIADA_VISCOSITIES(X) X(constant) X(alpha_vor)
 // The wall model (docs/theory/walls.md): Lennard-Jones wall particles (paper eq. 6), or
-// dummy particles with the extrapolated pressure of Adami et al. (2012) and the
-// Lennard-Jones particles as a backstop (solver/boundary.hpp).
-#define RIADA_BOUNDARIES(X) X(lennard_jones) X(dummy_adami2012)
+// dummy particles with the extrapolated pressure of Adami et al. (2012) or the ghost-node
+// density of mDBC (English et al. 2022), with the Lennard-Jones particles as a backstop
+// (solver/boundary.hpp).
+#define RIADA_BOUNDARIES(X) X(lennard_jones) X(dummy_adami2012) X(mdbc_english2022)
 
 #define RIADA_ENUM_VALUE(name) name,
 #define RIADA_ENUM(Name, LIST) enum class Name : int { LIST(RIADA_ENUM_VALUE) };
