@@ -98,6 +98,20 @@ def write_report(run_dirs: list[str | Path], out: str | Path) -> Path:
     ax[0].legend(fontsize=7)
     save(fig, "energy.png", "Total energy E(t) and the injected energy Delta E(t).")
 
+    # the time step: the mean since the previous row (the last step is often cut short
+    # to land on the output time, and alone reads like a collapse)
+    fig, ax = plt.subplots(figsize=(12, 3.2))
+    for r in runs:
+        ts = r.timeseries
+        col = "dt_mean" if "dt_mean" in ts else "dt"
+        l, = ax.plot(ts["t"], ts[col], lw=1, label=_label(r))
+        ax.plot(ts["t"], ts["dt"], lw=0.5, ls=":", color=l.get_color())
+    ax.set(xlabel="t (s)", ylabel="dt (s)", yscale="log",
+           title="time step: mean since the previous row (solid), last step before the row (dotted)")
+    ax.legend(fontsize=7)
+    save(fig, "time_step.png", "The time step: the mean step between time-series rows (solid) and the last step "
+         "before each row (dotted: often cut short to land on the output time).")
+
     # Figs. 4-5: vorticity
     if any(ts_has(r, "vort_max") and r.timeseries["vort_max"].max() > 0 for r in runs):
         fig, ax = plt.subplots(1, 2, figsize=(12, 4.2))

@@ -33,6 +33,7 @@ from . import __version__, _core
 from .case import Case, CaseError
 from .case.fingerprint import run_fingerprint
 from .post import front_position
+from .post.gauges import gauge_heights
 from .io import PvdSeries, RunDir, TimeSeriesWriter, read_checkpoint, write_checkpoint, write_particles
 from .errors import DamagedRunFile, RunInterrupted, RunWriteError, SimulationError, write_error
 from .io.checkpoint import checkpoint_time, previous_path
@@ -40,14 +41,16 @@ from .io.checkpoint import checkpoint_time, previous_path
 if TYPE_CHECKING:
     from .simulation import Simulation
 
-# Time-series columns (README, docs/theory/analysis.md): energies of the fluid (J; e_injected =
+# Time-series columns (README, docs/theory/analysis.md): dt is the last step before the row,
+# often cut short to land on the output time; dt_mean is the mean step since the previous
+# row (simulated time / steps), the one to read a time-step collapse from. Energies of the fluid (J; e_injected =
 # Delta E, the kinetic energy U_corr has added since t = 0), vorticity of the last RK
 # stage (alpha_vor only, 1/s, and times dp as in the paper's Fig. 5), and the fluid
 # loads on the walls (N; 2D: per metre of width) facing +x (F_xlo: the upstream end
 # wall), -x (F_xhi: the downstream end wall) and +z (F_floor); front_x is the wave-front
 # position along x (riada.post.front_position, over the first tank's floor; empty
 # without a tank).
-TIMESERIES_COLUMNS = ["t", "dt", "cs", "steps", "e_kin", "e_pot", "e_total", "e_injected", "max_v", "rho_mean",
+TIMESERIES_COLUMNS = ["t", "dt", "dt_mean", "cs", "steps", "e_kin", "e_pot", "e_total", "e_injected", "max_v", "rho_mean",
                       "rho_std", "vort_mean", "vort_max", "vort_mean_dp", "vort_max_dp", "F_xlo", "F_xhi", "F_floor",
                       "front_x", "n_out", "n_behind_wall", "n_crossed_ever", "wall_s"]
 _EPS = 1e-9  # relative tolerance on event times
@@ -125,8 +128,19 @@ class Runner:
         if self.floor is not None:
             d["front_x"] = front_position(self.sim.fields["position"], dp, floor=self.floor)
         d["wall_s"] = round(wall_s, 3)
+        t_prev, steps_prev = self._last_row
+        if diag.steps > steps_prev:
+            d["dt_mean"] = (diag.t - t_prev) / (diag.steps - steps_prev)
         with _writing(self.series.path):
             self.series.write(d)
+        self._last_row = (diag.t, diag.steps)
+
+    def _write_gauges(self) -> None:
+        if self.gauges is None:
+            return
+        h = gauge_heights(self.sim, self.case.output.gauges, self.gauge_ranges)
+        with _writing(self.gauges.path):
+            self.gauges.write(dict(zip(self.gauges.columns, [self.sim.time, *h])))
 
     def _drain_probes(self) -> None:
         if self.probes is None:
@@ -202,6 +216,8 @@ class Runner:
             except RunWriteError as e:
                 self._discard(e, existed)
         self.series = self.probes = None
+        if not resume:
+            self._last_row = (sim.time, sim.diagnostics.steps)
         try:
             with _writing(rd.timeseries):
                 self.series = TimeSeriesWriter(rd.timeseries, TIMESERIES_COLUMNS)
@@ -220,6 +236,12 @@ class Runner:
                            normals=[p.normal for p in out.probes])
             with _writing(rd.probes):
                 self.probes = TimeSeriesWriter(rd.probes, ["t"] + [f"p_{p.name}" for p in out.probes])
+        self.gauges = None
+        if out.gauges:
+            floor = self.floor if self.floor is not None else float(sim.domain[0][-1])
+            self.gauge_ranges = [g.z_range or (floor, float(sim.domain[1][-1])) for g in out.gauges]
+            with _writing(rd.gauges):
+                self.gauges = TimeSeriesWriter(rd.gauges, ["t"] + [f"h_{g.name}" for g in out.gauges])
         steps0, t0 = sim.diagnostics.steps, sim.time
         start = time.perf_counter()
         self.segment_wall = 0.0
@@ -228,6 +250,7 @@ class Runner:
             try:  # the state at t = 0, up to the first checkpoint: the folder holds a run from then on
                 self._write_frame()
                 self._write_row(wall())
+                self._write_gauges()
                 self._checkpoint(wall())
             except RunWriteError as e:
                 self._close_series()
@@ -243,7 +266,8 @@ class Runner:
             while sim.time < self.t_end * (1 - _EPS):
                 advanced = True
                 target = min(self._next(out.interval), self._next(out.timeseries_interval),
-                             self._next(out.checkpoint_interval), self.t_end)
+                             self._next(out.checkpoint_interval), self.t_end,
+                             self._next(out.gauge_interval) if out.gauges else math.inf)
                 try:
                     sim.advance(target)
                 finally:
@@ -254,6 +278,8 @@ class Runner:
                     self._write_row(wall())
                 if self._due(out.interval):
                     self._write_frame()
+                if out.gauges and (self._due(out.gauge_interval) or sim.time >= self.t_end * (1 - _EPS)):
+                    self._write_gauges()
                 if self._due(out.checkpoint_interval):
                     self._checkpoint(wall())
                 if callback:
@@ -312,7 +338,7 @@ class Runner:
         self.e0 = sim.diagnostics.e_total
 
     def _close_series(self) -> None:
-        for f in (self.series, self.probes):
+        for f in (self.series, self.probes, getattr(self, "gauges", None)):
             if f is not None:
                 with contextlib.suppress(OSError):  # a full disk may refuse the buffered rest
                     f.close()
@@ -374,14 +400,29 @@ class Runner:
         self.frame = int(meta["frame"])
         with _writing(rd.path):
             TimeSeriesWriter.truncate_after(rd.timeseries, self.sim.time)
+            self._last_row = _last_row(rd.timeseries, self.sim.time, self.sim.diagnostics.steps)
             # probe rows are samples at step starts: the one at the checkpoint time itself is taken again
             TimeSeriesWriter.truncate_after(rd.probes, self.sim.time - 2e-9)
+            TimeSeriesWriter.truncate_after(rd.gauges, self.sim.time)
             self.pvd = PvdSeries.read(rd.pvd)
             for f in self.pvd.truncate_after(self.sim.time):
                 (rd.path / f).unlink(missing_ok=True)
             self.pvd.frames = self.pvd.frames[: self.frame]
             self.pvd.write()
         return float(meta.get("wall_s", 0.0))
+
+
+def _last_row(path: Path, t: float, steps: int) -> tuple[float, int]:
+    """(t, steps) of the last row of a time series (a resumed run's dt_mean continues from
+    it); (t, steps) given when there is none."""
+    import csv
+
+    if path.exists():
+        with path.open(newline="", encoding="utf-8") as fh:
+            rows = list(csv.DictReader(fh))
+        if rows:
+            return float(rows[-1]["t"]), int(float(rows[-1]["steps"]))
+    return t, steps
 
 
 @contextlib.contextmanager

@@ -137,3 +137,16 @@ t_end = 1.0
     info = Simulation.from_case(load_case(tmp_path / "fall.toml"), threads=1).run(tmp_path / "r")
     assert info["status"] == "escaped" and "left the domain box" in info["message"], info
     assert 0.15 < info["t"] < 0.4  # free fall from 0.2 m: 0.2 s
+
+
+def test_dt_mean_is_the_mean_step_between_rows(tmp_path):
+    """dt is the last step (cut short to land on the row's time); dt_mean the mean step
+    since the previous row, which a reader can trust (issue 23)."""
+    case = riada.load_case(Path(__file__).resolve().parents[2] / "cases" / "dam_break_2d.toml",
+                           ["physics.dp=0.02", "output.timeseries_interval=0.05"])
+    riada.Simulation.from_case(case, threads=1).run(tmp_path / "run", t_end=0.3)
+    ts = riada.read_run(tmp_path / "run").timeseries
+    assert np.isnan(ts["dt_mean"].iloc[0])  # t = 0: no step yet
+    mean = np.diff(ts["t"]) / np.diff(ts["steps"])
+    np.testing.assert_allclose(ts["dt_mean"].iloc[1:], mean, rtol=1e-9)
+    assert (ts["dt_mean"].iloc[1:] > 0).all()

@@ -1,6 +1,7 @@
 """Hydrostatic column: the pressure profile against rho0 g (h - z) at three
 resolutions, with the observed convergence (SOURCE.md)."""
 
+import os
 from pathlib import Path
 
 import numpy as np
@@ -11,7 +12,8 @@ from _common import load, run_cached
 pytestmark = pytest.mark.validation
 HERE = Path(__file__).resolve().parent
 G, RHO, WIDTH = 9.81, 1000.0, 0.30
-DPS = [0.02, 0.01, 0.005]
+# RIADA_VALIDATION_DPS="0.02 0.01" checks fewer resolutions (the wall-model table, validation/wall_models.py)
+DPS = [float(x) for x in os.environ.get("RIADA_VALIDATION_DPS", "0.02 0.01 0.005").split()]
 
 
 def profile_error(dp):

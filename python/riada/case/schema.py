@@ -178,6 +178,25 @@ class Probe(_Strict):
         return self
 
 
+class Gauge(_Strict):
+    """A water-height gauge (docs/theory/analysis.md "Water-height gauges"), written to
+    gauges.csv as column h_<name>: the free-surface elevation (m) on the vertical line
+    through `at`, the highest point where the SPH fluid fraction sum (m/rho) W crosses
+    0.5 (DualSPHysics' MeasureTool uses a mass threshold of the same kind)."""
+
+    name: str = Field(pattern=r"^[A-Za-z0-9_.-]+$", description="gauge name (letters, digits, _ . -)")
+    at: Coords = Field(description="horizontal position (m): x in 2D, (x, y) in 3D")
+    z_range: tuple[float, float] | None = Field(
+        None, description="vertical range searched (m), [bottom, top]; default from the first tank's floor to "
+        "the domain's top. A dry gauge reads the bottom")
+
+    @model_validator(mode="after")
+    def _range_order(self):
+        if self.z_range is not None and not self.z_range[0] < self.z_range[1]:
+            raise ValueError(f"gauge {self.name!r}: z_range must be [bottom, top] with bottom < top")
+        return self
+
+
 class Output(_Strict):
     interval: float = Field(0.05, gt=0, description="particle snapshot interval (s of simulated time)")
     timeseries_interval: float = Field(0.01, gt=0, description="time-series row interval (s)")
@@ -189,17 +208,20 @@ class Output(_Strict):
     probe_interval: float = Field(
         0.0, ge=0, description="probe sampling interval (s): a sample at the start of the first step at or "
         "after each multiple; 0 = every step. Probes never shorten a step")
+    gauges: list[Gauge] = Field(default_factory=list, description="water-height gauges ([[output.gauges]] tables)")
+    gauge_interval: float = Field(0.01, gt=0, description="water-height gauge interval (s): one gauges.csv row "
+                                  "at every multiple")
     probe_dry_S: float = Field(
         0.1, ge=0, description="a probe whose kernel sum S = sum (m/rho) W is below this is dry and reads 0 "
         "(S is about 1 inside the fluid and 0.5 on a wall face)")
 
-    @field_validator("probes")
+    @field_validator("probes", "gauges")
     @classmethod
-    def _unique_probes(cls, v):
+    def _unique_names(cls, v, info):
         names = [p.name for p in v]
         dup = sorted({n for n in names if names.count(n) > 1})
         if dup:
-            raise ValueError(f"probe names must be unique, {dup} repeats")
+            raise ValueError(f"{info.field_name[:-1]} names must be unique, {dup} repeats")
         return v
 
 
@@ -268,6 +290,10 @@ class Case(_Strict):
                 check(f"walls[{i}].{k}", getattr(w, k, None))
             if w.kind == "stl" and self.dim != 3:
                 raise ValueError(f"walls[{i}]: STL walls need dim = 3")
+        for i, g in enumerate(self.output.gauges):
+            if len(g.at) != self.dim - 1:
+                raise ValueError(f"output.gauges[{i}].at has {len(g.at)} coordinates but a gauge in {self.dim}D "
+                                 f"needs {self.dim - 1} (the horizontal position: {'x' if self.dim == 2 else 'x, y'})")
         for i, pr in enumerate(self.output.probes):
             check(f"output.probes[{i}].at", pr.at)
             if pr.normal is not None:

@@ -22,6 +22,7 @@ class RunResult:
     timeseries: pd.DataFrame
     frames: list[tuple[float, Path]]  # (t, snapshot file)
     probes: pd.DataFrame | None = None  # probes.csv (t, p_<name>...), when the case has probes
+    gauges: pd.DataFrame | None = None  # gauges.csv (t, h_<name>...: water heights, m), when the case has gauges
 
     def snapshot(self, k: int) -> dict:
         """Arrays of frame k (position, velocity, density, pressure, id)."""
@@ -47,7 +48,8 @@ def read_run(path: str | Path) -> RunResult:
     frames = [(t, rd.path / f) for t, f in PvdSeries.read(rd.pvd).frames]
     ts = _read_csv(rd.timeseries)
     probes = _read_csv(rd.probes) if rd.probes.exists() else None
-    return RunResult(rd.path, info, case, ts if ts is not None else pd.DataFrame(), frames, probes)
+    gauges = _read_csv(rd.gauges) if rd.gauges.exists() else None
+    return RunResult(rd.path, info, case, ts if ts is not None else pd.DataFrame(), frames, probes, gauges)
 
 
 def _read_csv(path: Path) -> pd.DataFrame | None:

@@ -4,6 +4,7 @@
     DIR/run.json             version, build, threads, particle counts, status, wall time, throughput
     DIR/timeseries.csv       one row per output.timeseries_interval, written during the run
     DIR/probes.csv           pressure probes (t, p_<name>...), when the case has any
+    DIR/gauges.csv           water-height gauges (t, h_<name>...), when the case has any
     DIR/particles.pvd        the snapshot series (ParaView: File > Open this file)
     DIR/particles/frame_NNNNNN.vtu
     DIR/walls.vtu            the wall particles, once
@@ -49,6 +50,7 @@ class RunDir:
     run_json = property(lambda self: self.path / "run.json")
     timeseries = property(lambda self: self.path / "timeseries.csv")
     probes = property(lambda self: self.path / "probes.csv")
+    gauges = property(lambda self: self.path / "gauges.csv")
     pvd = property(lambda self: self.path / "particles.pvd")
     frames = property(lambda self: self.path / "particles")
     walls = property(lambda self: self.path / "walls.vtu")
@@ -107,7 +109,7 @@ class RunDir:
     def discard(self, remove_folder: bool) -> None:
         """Remove what a new run wrote before its first checkpoint (a write fault there
         leaves nothing to resume from, and the half-written folder would block a rerun)."""
-        for p in (self.case, self.run_json, self.timeseries, self.probes, self.pvd, self.walls, self.dummies,
+        for p in (self.case, self.run_json, self.timeseries, self.probes, self.gauges, self.pvd, self.walls, self.dummies,
                   self.checkpoint, self.lock_file):
             p.unlink(missing_ok=True)
         if self.frames.is_dir():

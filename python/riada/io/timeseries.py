@@ -14,6 +14,11 @@ class TimeSeriesWriter:
         self.path = Path(path)
         self.columns = list(columns)
         new = not self.path.exists() or self.path.stat().st_size == 0
+        if not new:  # continuing a file: keep its columns (one an older riada wrote may have fewer)
+            with self.path.open(newline="", encoding="utf-8") as fh:
+                header = next(csv.reader(fh), None)
+            if header:
+                self.columns = header
         self._fh = self.path.open("a", newline="", encoding="utf-8")
         self._w = csv.writer(self._fh)
         if new:
