@@ -277,7 +277,12 @@ def sweep(sweep_file: Annotated[Path, typer.Argument(help="sweep file (TOML): ba
 
 @app.command()
 def report(run_dirs: Annotated[list[Path], typer.Argument(help="run folders")],
-           out_dir: Annotated[Path, typer.Option("--out", help="folder for report.md and its figures")] = Path("report")):
+           out_dir: Annotated[Path, typer.Option("--out", help="folder for report.md and its figures")] = Path("report"),
+           times: Annotated[Optional[str], typer.Option(
+               "--times", help="snapshot panels at these times (s), e.g. '0.2 0.4 0.6' or 0.2,0.4; default four spread "
+                               "over the run")] = None,
+           field: Annotated[str, typer.Option(help="snapshot colour: velocity, pressure, density, vorticity")] = "velocity",
+           view: Annotated[str, typer.Option(help="3D side view: projected (along y) or slice (mid-width)")] = "projected"):
     """A Markdown page with figures for one or several runs: the paper's tables
     (particles, times, coefficients, energies, impacts) and figures."""
     from .report import write_report
@@ -287,14 +292,54 @@ def report(run_dirs: Annotated[list[Path], typer.Argument(help="run folders")],
     for d in run_dirs:
         if not (d / "run.json").exists():
             _fail(f"{d}: not a riada run folder (no run.json)")
+    from .pictures import FIELDS
+
     try:
-        page = write_report(run_dirs, out_dir)
-    except DamagedRunFile as e:
+        t_list = [float(x) for x in times.replace(",", " ").split()] if times else None
+    except ValueError:
+        _fail(f"--times {times!r}: expected times in s, e.g. '0.2 0.4 0.6'")
+    if field not in FIELDS or view not in ("projected", "slice"):
+        _fail(f"--field {field!r} / --view {view!r}: the field is one of {', '.join(FIELDS)}; the view projected or slice")
+    try:
+        page = write_report(run_dirs, out_dir, times=t_list, field=field, view=view)
+    except (DamagedRunFile, ValueError) as e:
         _fail(e)
     except OSError as e:
         err.print(f"[bold red]cannot write:[/] {escape(str(write_error(e, str(out_dir))))}", highlight=False)
         raise typer.Exit(3)
     out.print(f"wrote {page}", highlight=False)
+
+
+@app.command()
+def render(run_dir: Annotated[Path, typer.Argument(help="run folder")],
+           out_file: Annotated[Path, typer.Option("--out", help="the movie: .mp4 or .gif")] = Path("run.mp4"),
+           field: Annotated[str, typer.Option(help="colour: velocity, pressure, density, vorticity")] = "velocity",
+           view: Annotated[str, typer.Option(help="3D side view: projected (along y) or slice (mid-width)")] = "projected",
+           fps: Annotated[int, typer.Option(min=1, max=120, help="frames per second")] = 20,
+           every: Annotated[int, typer.Option(min=1, help="use every n-th snapshot")] = 1):
+    """A movie of the run's snapshots (side view, walls grey, one colour scale)."""
+    from .errors import DamagedRunFile
+    from .pictures import FIELDS
+    from .render import render as render_movie
+
+    if not (run_dir / "run.json").exists():
+        _fail(f"{run_dir}: not a riada run folder (no run.json)")
+    if field not in FIELDS or view not in ("projected", "slice"):
+        _fail(f"--field {field!r} / --view {view!r}: the field is one of {', '.join(FIELDS)}; the view projected or slice")
+    with Progress(TextColumn("[bold]render"), BarColumn(), TextColumn("{task.completed}/{task.total} frames"),
+                  TimeRemainingColumn(), console=out, transient=not out.is_terminal) as bar:
+        task = bar.add_task("render", total=None)
+        try:
+            path = render_movie(run_dir, out_file, field=field, view=view, fps=fps, every=every,
+                                progress=lambda done, total: bar.update(task, completed=done, total=total))
+        except (DamagedRunFile, ValueError) as e:
+            _fail(e)
+        except OSError as e:
+            from .errors import write_error
+
+            err.print(f"[bold red]cannot write:[/] {escape(str(write_error(e, str(out_file))))}", highlight=False)
+            raise typer.Exit(3)
+    out.print(f"wrote {path}", highlight=False)
 
 
 @app.command()

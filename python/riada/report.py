@@ -13,6 +13,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from .io import read_run
+from .pictures import FIELDS, RunPictures, lobovsky_front
 from .post import energy_budget, run_impacts
 
 LOBOVSKY_BANDS = {"S1": (2.56, 4.46), "S2": (1.82, 2.16), "S3": (1.36, 1.69), "S4": (0.82, 1.24)}
@@ -65,8 +66,11 @@ def _table(rows: list[dict], cols: list[tuple[str, str, str]]) -> str:
     return "\n".join([head, sep, *body])
 
 
-def write_report(run_dirs: list[str | Path], out: str | Path) -> Path:
-    """Write out/report.md and its figures; returns the page's path."""
+def write_report(run_dirs: list[str | Path], out: str | Path, times: list[float] | None = None,
+                 field: str = "velocity", view: str = "projected") -> Path:
+    """Write out/report.md and its figures; returns the page's path. `times`: the
+    snapshot panels' times (default four spread over each run), `field` and `view`
+    what they show (riada.pictures)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -81,7 +85,8 @@ def write_report(run_dirs: list[str | Path], out: str | Path) -> Path:
     figs: list[tuple[str, str]] = []
 
     def save(fig, name, caption):
-        fig.tight_layout()
+        if fig.get_layout_engine() is None:
+            fig.tight_layout()
         fig.savefig(out / name, dpi=110)
         plt.close(fig)
         figs.append((name, caption))
@@ -97,6 +102,15 @@ def write_report(run_dirs: list[str | Path], out: str | Path) -> Path:
     ax[1].set(xlabel="t (s)", ylabel="Delta E (J)", title="energy injected by U_corr (paper Fig. 10)")
     ax[0].legend(fontsize=7)
     save(fig, "energy.png", "Total energy E(t) and the injected energy Delta E(t).")
+
+    # snapshots: a strip of side views per run (riada/pictures.py)
+    for r in every:
+        if not r.frames:
+            continue
+        fig = snapshot_strip(r, times, field, view, plt)
+        save(fig, f"snapshots_{r.path.name}.png", f"Side views of {r.path.name} ({view} view, coloured by {field}); "
+             "walls grey" + ("; dashed red: the experiment's front (Lobovsky et al. 2014 Fig. 12)"
+                             if lobovsky_front(r.case, r.times[-1] / 2) is not None else "") + ".")
 
     # the time step: the mean since the previous row (the last step is often cut short
     # to land on the output time, and alone reads like a collapse)
@@ -212,6 +226,29 @@ def write_report(run_dirs: list[str | Path], out: str | Path) -> Path:
     page = out / "report.md"
     page.write_text("\n".join(lines), encoding="utf-8")
     return page
+
+
+def snapshot_strip(r, times, field, view, plt):
+    """One figure: panels of run r's snapshots nearest to `times` (default: four spread
+    over the run), one colour scale and bar for all."""
+    pics = RunPictures(r, field=field, view=view)
+    if not times:
+        t_all = r.times
+        times = list(np.linspace(t_all[0], t_all[-1], min(4, len(t_all))))
+    frames = sorted({pics.frame_index(t) for t in times})
+    vmin, vmax = pics.limits(frames)
+    x0, x1, z0, z1 = pics.extent()
+    width = 11.0
+    panel_h = max(1.2, width * (z1 - z0) / (x1 - x0))
+    fig, axs = plt.subplots(len(frames), 1, figsize=(width, panel_h * len(frames) + 0.6), squeeze=False,
+                            constrained_layout=True)
+    for ax, k in zip(axs[:, 0], frames):
+        im = pics.draw(ax, k, vmin, vmax, front=lobovsky_front(r.case, r.times[k]))
+        ax.set_ylabel("z (m)")
+    axs[-1, 0].set_xlabel("x (m)")
+    fig.colorbar(im, ax=axs[:, 0].tolist(), label=FIELDS[field], shrink=0.9)
+    fig.suptitle(f"{_label(r)}: {view} side view", fontsize=9)
+    return fig
 
 
 def _has_rows(r) -> bool:

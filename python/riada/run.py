@@ -112,6 +112,8 @@ class Runner:
         f = self.sim.fields_by_id()
         data = {"velocity": f["velocity"], "density": f["density"], "pressure": f["pressure"],
                 "id": np.arange(self.sim.n_fluid, dtype=np.int64)}
+        if "vorticity" in f:  # alpha_vor runs
+            data["vorticity"] = f["vorticity"]
         name = self.dir.frame(self.frame)
         with _writing(name):
             write_particles(name, f["position"], data)

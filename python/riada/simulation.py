@@ -277,7 +277,7 @@ class Simulation:
         row to its original particle. On the CPU backends they are views, valid until the
         next advance()/step(); on a GPU, read-only copies."""
         s = self._solver
-        return {
+        f = {
             "id": s.id(),
             "position": s.pos().T,
             "velocity": s.vel().T,
@@ -285,6 +285,10 @@ class Simulation:
             "pressure": s.pressure(),
             "acceleration": s.dvdt().T,
         }
+        w = s.vorticity()
+        if w is not None:  # alpha_vor: |omega| of the last gather (1/s)
+            f["vorticity"] = w
+        return f
 
     def fields_by_id(self) -> dict[str, np.ndarray]:
         """Copies of the fluid fields in original particle order."""
