@@ -5,6 +5,7 @@ one-paragraph message and exit code 2, never a traceback."""
 from __future__ import annotations
 
 import time
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Annotated, Optional
 
@@ -287,27 +288,38 @@ def report(run_dirs: Annotated[list[Path], typer.Argument(help="run folders")],
     (particles, times, coefficients, energies, impacts) and figures."""
     from .report import write_report
 
-    from .errors import DamagedRunFile, RunWriteError, write_error
-
     for d in run_dirs:
         if not (d / "run.json").exists():
             _fail(f"{d}: not a riada run folder (no run.json)")
-    from .pictures import FIELDS
-
     try:
         t_list = [float(x) for x in times.replace(",", " ").split()] if times else None
     except ValueError:
         _fail(f"--times {times!r}: expected times in s, e.g. '0.2 0.4 0.6'")
+    _check_picture(field, view)
+    with _output_errors(out_dir):
+        page = write_report(run_dirs, out_dir, times=t_list, field=field, view=view)
+    out.print(f"wrote {page}", highlight=False)
+
+
+def _check_picture(field: str, view: str) -> None:
+    from .pictures import FIELDS
+
     if field not in FIELDS or view not in ("projected", "slice"):
         _fail(f"--field {field!r} / --view {view!r}: the field is one of {', '.join(FIELDS)}; the view projected or slice")
+
+
+@contextmanager
+def _output_errors(where: Path):
+    """A damaged run file or a bad value: exit 2; a file that cannot be written: exit 3."""
+    from .errors import DamagedRunFile, write_error
+
     try:
-        page = write_report(run_dirs, out_dir, times=t_list, field=field, view=view)
+        yield
     except (DamagedRunFile, ValueError) as e:
         _fail(e)
     except OSError as e:
-        err.print(f"[bold red]cannot write:[/] {escape(str(write_error(e, str(out_dir))))}", highlight=False)
+        err.print(f"[bold red]cannot write:[/] {escape(str(write_error(e, str(where))))}", highlight=False)
         raise typer.Exit(3)
-    out.print(f"wrote {page}", highlight=False)
 
 
 @app.command()
@@ -318,27 +330,17 @@ def render(run_dir: Annotated[Path, typer.Argument(help="run folder")],
            fps: Annotated[int, typer.Option(min=1, max=120, help="frames per second")] = 20,
            every: Annotated[int, typer.Option(min=1, help="use every n-th snapshot")] = 1):
     """A movie of the run's snapshots (side view, walls grey, one colour scale)."""
-    from .errors import DamagedRunFile
-    from .pictures import FIELDS
     from .render import render as render_movie
 
     if not (run_dir / "run.json").exists():
         _fail(f"{run_dir}: not a riada run folder (no run.json)")
-    if field not in FIELDS or view not in ("projected", "slice"):
-        _fail(f"--field {field!r} / --view {view!r}: the field is one of {', '.join(FIELDS)}; the view projected or slice")
+    _check_picture(field, view)
     with Progress(TextColumn("[bold]render"), BarColumn(), TextColumn("{task.completed}/{task.total} frames"),
                   TimeRemainingColumn(), console=out, transient=not out.is_terminal) as bar:
         task = bar.add_task("render", total=None)
-        try:
+        with _output_errors(out_file):
             path = render_movie(run_dir, out_file, field=field, view=view, fps=fps, every=every,
                                 progress=lambda done, total: bar.update(task, completed=done, total=total))
-        except (DamagedRunFile, ValueError) as e:
-            _fail(e)
-        except OSError as e:
-            from .errors import write_error
-
-            err.print(f"[bold red]cannot write:[/] {escape(str(write_error(e, str(out_file))))}", highlight=False)
-            raise typer.Exit(3)
     out.print(f"wrote {path}", highlight=False)
 
 

@@ -22,8 +22,10 @@ DATA = ROOT / "tests" / "data" / "reference_states"
 RUNS = {
     # the paper's full model in 3D: paper preset, alpha_vor, U_corr (energy kind)
     "h30_dp0.02_paper_ucorr_1s": ("cases/lobovsky_h30_dp0.02_ucorr.toml", [], 1.0),
-    # the riada preset in 2D: Lennard-Jones walls, sigma clip
-    "dam_break_2d_2s": ("cases/dam_break_2d.toml", [], 2.0),
+    # the riada preset of sessions 1-12 in 2D: Lennard-Jones walls, sigma clip (named, so
+    # that the preset can follow the wall-model table without changing this run)
+    "dam_break_2d_2s": ("cases/dam_break_2d.toml",
+                        ["physics.boundary=lennard_jones", "physics.density_filter=sigma_clip"], 2.0),
     # dummy walls with delta-SPH and alpha_vor in 2D (the other wall model)
     "dam_break_2d_dummy_1s": ("cases/dam_break_2d.toml",
                               ["physics.boundary=dummy_adami2012", "physics.density_filter=delta_sph_molteni2009",
