@@ -50,6 +50,8 @@ def _row(r) -> dict:
         "kind": c.get("kind", "none"), "coef": c.get("coef", 0.0), "E_pi": b.E0, "E_end": b.E_end,
         "E_int": b.E_integral, "dE_end": b.dE_end, "dE_int": b.dE_integral, "impacts": impacts,
         "impact_times": itimes, "status": info.get("status"), "_impacts": im,
+        "crossed": info.get("leaks", {}).get("crossed_ever"), "behind": info.get("leaks", {}).get("behind_wall"),
+        "out": info.get("leaks", {}).get("out"),
     }
 
 
@@ -213,7 +215,8 @@ def write_report(run_dirs: list[str | Path], out: str | Path, times: list[float]
                            ("steps", "steps", "d"), ("wall_s", "compute time (s)", ".1f"),
                            ("threads", "threads", ""), ("interactions_per_s", "interactions/s", ".3g"),
                            ("viscosity", "viscosity", ""), ("kind", "U_corr", ""), ("coef", "coefficient", "g"),
-                           ("status", "status", "")]), "",
+                           ("status", "status", ""), ("crossed", "crossed a wall", ""),
+                           ("behind", "behind a wall", ""), ("out", "out of the domain", "")]), "",
              "## Energies and impacts (paper Table 4)", "",
              _table(rows, [("run", "run", ""), ("E_pi", "E_pi (J)", ".3f"), ("E_end", "E(T) (J)", ".3f"),
                            ("E_int", "∫E dt (J s)", ".2f"), ("dE_end", "ΔE(T) (J)", ".3f"),

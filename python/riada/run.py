@@ -164,6 +164,8 @@ class Runner:
             "steps": d.steps, "build": build_info(self.sim.backend), "threads": self.sim.threads,
             "device": self.sim.device, "bytes_allocated": self.sim.bytes_allocated,
             "particles": {"fluid": self.sim.n_fluid, "boundary": d.n_boundary},
+            # fluid behind a wall now, ever crossed a wall, out of the domain: reported whatever their number
+            "leaks": {"behind_wall": d.n_behind_wall, "crossed_ever": d.n_crossed_ever, "out": d.n_out},
             "wall_s": round(wall_s, 3),
             "this_segment": {"from_t": t0, "steps": steps, "wall_s": round(self.segment_wall, 3),
                              "particle_steps_per_s": steps * self.sim.n_fluid / self.segment_wall

@@ -150,3 +150,16 @@ def test_dt_mean_is_the_mean_step_between_rows(tmp_path):
     mean = np.diff(ts["t"]) / np.diff(ts["steps"])
     np.testing.assert_allclose(ts["dt_mean"].iloc[1:], mean, rtol=1e-9)
     assert (ts["dt_mean"].iloc[1:] > 0).all()
+
+
+def test_wall_leaks_are_in_run_json_and_the_report(tmp_path):
+    """Fluid behind a wall, crossings and escapes are recorded whatever their number
+    (issue 22), in run.json and in the report's run table."""
+    case = riada.load_case(Path(__file__).resolve().parents[2] / "cases" / "dam_break_2d.toml", ["physics.dp=0.02"])
+    riada.Simulation.from_case(case, threads=1).run(tmp_path / "run", t_end=0.1)
+    leaks = json.loads((tmp_path / "run" / "run.json").read_text())["leaks"]
+    assert leaks == {"behind_wall": 0, "crossed_ever": 0, "out": 0}
+    from riada.report import write_report
+
+    page = write_report([tmp_path / "run"], tmp_path / "rep").read_text()
+    assert "crossed a wall" in page and "behind a wall" in page
