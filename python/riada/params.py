@@ -190,7 +190,8 @@ class PhysicsParams(Model):
                 f"boundary = {self.boundary!r} does not go with density_filter = 'sigma_clip': the clip caps every "
                 "density at mean + sigma_k std, so a wall impact cannot build the pressure that stops the jet, and "
                 "the dummies let it through (H30 dam break, dp = 0.02 m: 33 particles through the far wall by "
-                "t = 1.1 s). Use density_filter = 'delta_sph_fourtakas2019' (or 'delta_sph_molteni2009', 'none') with dummy walls "
+                "t = 1.1 s). Use density_filter = 'delta_sph_fourtakas2019' (or 'delta_sph_molteni2009', 'none') with dummy walls, "
+                "or boundary = 'lennard_jones' to keep the clip (the riada preset's walls are dummies) "
                 "(docs/theory/walls.md)")
         r0 = self.resolved_lj_r0
         if r0 <= 0 or r0 > 2 * self.h:

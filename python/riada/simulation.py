@@ -88,6 +88,7 @@ class Simulation:
     def __init__(self, fluid_pos, wall_pos, wall_normal, params: PhysicsParams, fluid_vel=None, fluid_rho=None,
                  domain=None, threads: int | None = None, dummy_pos=None, dummy_normal=None,
                  backend: str | None = None, dummy_ghost=None):
+        backend = _backends.resolve(backend)  # one that cannot run here is refused before anything else
         fluid_pos = np.asarray(fluid_pos, dtype=float)
         if fluid_pos.ndim != 2 or fluid_pos.shape[1] not in (2, 3):
             raise ValueError(f"fluid_pos: expected shape (n, 2) or (n, 3), got {fluid_pos.shape}")
@@ -127,7 +128,7 @@ class Simulation:
         self.params = params
         self.dim = dim
         self.domain = (lo, hi)
-        self.backend = backend = _backends.resolve(backend)
+        self.backend = backend
         cls = getattr(getattr(_core, backend), f"Solver{dim}D_{params.kernel}")
         self._solver = cls(
             params.to_core(dim, lo, hi),

@@ -87,3 +87,13 @@ def test_open_stl_obstacle_is_refused(tmp_path):
 
     with pytest.raises(CaseError, match="not a closed surface"):
         build_particles(load_case(tmp_path / "c.toml"))
+
+
+def test_the_riada_preset_keeps_lennard_jones_walls_for_stl_cases():
+    """The preset's dummy walls need a lattice behind the wall: tanks and boxes get them,
+    a case with an STL wall keeps the Lennard-Jones walls and the clip (presets.py)."""
+    from riada.case.presets import preset_values
+
+    assert preset_values("riada", {"walls": [{"kind": "tank"}]})["boundary"] == "dummy_adami2012"
+    assert "boundary" not in preset_values("riada", {"walls": [{"kind": "tank"}, {"kind": "stl"}]})
+    assert "density_filter" not in preset_values("riada", {"walls": [{"kind": "stl"}]})

@@ -1,6 +1,11 @@
 """Presets: named sets of physics defaults a case starts from (SPEC §1).
 
-``riada`` is riada's own defaults (`PhysicsParams`). ``paper`` reproduces the
+``riada`` is riada's own defaults (`PhysicsParams`) with the wall model and density
+filter that won the wall-model table (validation/README.md, session 13): dummy walls
+(Adami et al. 2012) with the delta-SPH of Fourtakas et al. (2019), against the paper's
+Lennard-Jones walls with the sigma clip and mDBC. STL walls have no dummy layers: a case
+with an STL wall keeps the Lennard-Jones walls and the clip (`preset_values`), as before
+session 13. ``paper`` reproduces the
 reference paper's settings: alpha = 0.01, Lennard-Jones walls D = 5, p1 = 4, p2 = 2,
 r0 = dp - 0.1 mm, the sigma clip on, C_cv = 1.5, C_f = 0.3, plain XSPH and none of riada's
 additional time-step limits (C_lj = C_ac = 0). The paper's C_cv = 1.5 is unstable in
@@ -11,7 +16,7 @@ against the paper, not as a recommendation. A key the case sets itself always wi
 from __future__ import annotations
 
 PRESETS: dict[str, dict] = {
-    "riada": {},
+    "riada": {"boundary": "dummy_adami2012", "density_filter": "delta_sph_fourtakas2019"},
     "paper": {
         "alpha": 0.01,
         "beta": 0.0,
@@ -30,3 +35,19 @@ PRESETS: dict[str, dict] = {
         "shifting_A": 0.0,
     },
 }
+
+# the riada preset's walls need dummy layers, which only tanks and solid boxes have
+_NEEDS_DUMMIES = ("boundary", "density_filter")
+
+
+def preset_values(name: str, case: dict) -> dict:
+    """The physics defaults of preset `name` for the case (a raw case table): the riada
+    preset keeps the Lennard-Jones walls and the sigma clip when the case has an STL wall."""
+    values = dict(PRESETS[name])
+    walls = case.get("walls")
+    if name == "riada" and isinstance(walls, list) and any(isinstance(w, dict) and w.get("kind") == "stl"
+                                                           for w in walls):
+        for k in _NEEDS_DUMMIES:
+            values.pop(k, None)
+    return values
+

@@ -40,7 +40,7 @@ from pathlib import Path
 from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, field_validator, model_validator
 
 from ..params import Model, PhysicsParams
-from .presets import PRESETS
+from .presets import PRESETS, preset_values
 
 SCHEMA_VERSION = 1
 
@@ -253,7 +253,7 @@ class Case(_Strict):
         preset = data.get("preset", "riada")
         phys = data.get("physics")
         if isinstance(phys, dict) and preset in PRESETS:
-            merged = {**PRESETS[preset], **phys}
+            merged = {**preset_values(preset, data), **phys}
             if "gravity" not in phys and data.get("dim") in (2, 3):
                 merged["gravity"] = (0.0, -9.81) if data["dim"] == 2 else (0.0, 0.0, -9.81)
             data = {**data, "physics": merged}
