@@ -82,7 +82,8 @@ def test_run_json_and_resolved_case(run_dir):
     assert info["this_segment"]["particle_steps_per_s"] > 0
     resolved = tomllib.loads((out / "case.resolved.toml").read_text())
     again = validate_case(resolved)  # every default filled in, and still a valid case
-    assert again.physics.dp == 0.02 and resolved["physics"]["lj_r0"] == pytest.approx(0.02 - 1e-4)
+    # the riada preset's dummy walls: the Lennard-Jones backstop at dp/2 (walls.md)
+    assert again.physics.dp == 0.02 and resolved["physics"]["lj_r0"] == pytest.approx(0.5 * 0.02)
     assert resolved["output"]["timeseries_interval"] == 0.01
 
 
