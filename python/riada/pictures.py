@@ -30,10 +30,11 @@ def field_values(snap: dict, field: str) -> np.ndarray:
     return np.linalg.norm(v, axis=1) if v.ndim == 2 else v
 
 
-def project(pos: np.ndarray, dim: int, view: str, dp: float, mid_y: float | None) -> tuple[np.ndarray, np.ndarray]:
+def project(pos: np.ndarray, dim: int, view: str, dp: float,
+            mid_y: float | None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(x, z) of the particles drawn and the mask of those kept (3D: all, or the slice)."""
     pos = np.asarray(pos, float)
-    if dim == 2 or pos.shape[1] == 2 or np.allclose(pos[:, 2], 0.0) and dim == 2:
+    if dim == 2 or pos.shape[1] == 2:  # the x-z plane already (snapshots pad it with z = 0)
         return pos[:, 0], pos[:, 1], np.ones(len(pos), bool)
     if view == "slice":
         y0 = float(np.median(pos[:, 1])) if mid_y is None else mid_y
@@ -83,6 +84,7 @@ class RunPictures:
         self.mid_y = 0.5 * (tanks[0]["lo"][1] + tanks[0]["hi"][1]) if tanks and self.dim == 3 else None
         self.walls = self._walls()
         self._extent = None
+        self._snaps: dict[int, dict] = {}
 
     def _walls(self) -> np.ndarray:
         from .io import read_particles
@@ -94,7 +96,7 @@ class RunPictures:
     def extent(self) -> tuple[float, float, float, float]:
         """The drawing's box: walls and the first snapshot, padded by 2 dp."""
         if self._extent is None:
-            first = self.run.snapshot(0)["position"]
+            first = self.snapshot(0)["position"]
             pts = np.concatenate([first, self.walls]) if len(self.walls) else first
             zc = 2 if self.dim == 3 else 1
             pad = 2 * self.dp
@@ -107,15 +109,24 @@ class RunPictures:
 
     def limits(self, frames: list[int]) -> tuple[float, float]:
         """Colour range over the frames drawn (the 1st-99th percentile: a spike does not wash out the rest)."""
-        vals = np.concatenate([field_values(self.run.snapshot(k), self.field) for k in frames])
+        vals = np.concatenate([field_values(self.snapshot(k), self.field) for k in frames])
         lo, hi = np.percentile(vals, [1, 99]) if len(vals) else (0.0, 1.0)
-        if self.field == "velocity" or lo >= hi:
-            lo = 0.0 if self.field == "velocity" else lo
+        if self.field == "velocity":
+            lo = 0.0
         return float(lo), float(max(hi, lo + 1e-12))
+
+    def snapshot(self, k: int) -> dict:
+        """Frame k's arrays, read once for the colour range and the panel (the last 8 kept:
+        a movie reads thousands)."""
+        if k not in self._snaps:
+            if len(self._snaps) >= 8:
+                self._snaps.pop(next(iter(self._snaps)))
+            self._snaps[k] = self.run.snapshot(k)
+        return self._snaps[k]
 
     def draw(self, ax, k: int, vmin: float, vmax: float, cmap: str = "viridis", front=None):
         """Panel of frame k on `ax`; returns the image (for a colour bar)."""
-        snap = self.run.snapshot(k)
+        snap = self.snapshot(k)
         x, z, keep = project(snap["position"], self.dim, self.view, self.dp, self.mid_y)
         ext = self.extent()
         if len(self.walls):
