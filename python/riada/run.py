@@ -219,7 +219,7 @@ class Runner:
                 self._start_folder()
             except RunWriteError as e:
                 self._discard(e, existed)
-        self.series = self.probes = None
+        self.series = self.probes = self.gauges = None
         if not resume:
             self._last_row = (sim.time, sim.diagnostics.steps)
         try:
@@ -240,7 +240,6 @@ class Runner:
                            normals=[p.normal for p in out.probes])
             with _writing(rd.probes):
                 self.probes = TimeSeriesWriter(rd.probes, ["t"] + [f"p_{p.name}" for p in out.probes])
-        self.gauges = None
         if out.gauges:
             floor = self.floor if self.floor is not None else float(sim.domain[0][-1])
             self.gauge_ranges = [g.z_range or (floor, float(sim.domain[1][-1])) for g in out.gauges]
@@ -342,7 +341,7 @@ class Runner:
         self.e0 = sim.diagnostics.e_total
 
     def _close_series(self) -> None:
-        for f in (self.series, self.probes, getattr(self, "gauges", None)):
+        for f in (self.series, self.probes, self.gauges):
             if f is not None:
                 with contextlib.suppress(OSError):  # a full disk may refuse the buffered rest
                     f.close()
