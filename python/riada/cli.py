@@ -146,7 +146,7 @@ def run(case: Annotated[Path, typer.Argument(help="case file (TOML)")],
 def check(case: Annotated[Path, typer.Argument(help="case file (TOML)")], set_: SetOpt = None):
     """Validate CASE and report its particle counts, without running it."""
     from .case import build_particles
-
+    from .case.build import check_wall_probes
     from .case.estimate import estimate
 
     c = _load(case, set_)
@@ -155,6 +155,7 @@ def check(case: Annotated[Path, typer.Argument(help="case file (TOML)")], set_: 
         out.print(escape(f"estimate before building: {est.describe()} (run.max_particles = {c.run.max_particles:.3g})"),
                   highlight=False)
         p = build_particles(c)
+        check_wall_probes(c, p)
     except CaseError as e:
         _fail(e)
     t = Table(title=f"{c.name}: valid ({c.dim}D, dp = {c.physics.dp} m, preset {c.preset})")
@@ -166,7 +167,7 @@ def check(case: Annotated[Path, typer.Argument(help="case file (TOML)")], set_: 
         t.add_row(f"fluid[{i}] {f.kind}", str(n), f"{est.fluid[i]:.0f}",
                   f"{p.removed[i]} lattice nodes carved out" if p.removed[i] else "")
     for i, (w, n) in enumerate(zip(c.walls, p.wall_counts)):
-        t.add_row(f"walls[{i}] {w.kind}", str(n), f"{est.walls[i]:.0f}", "")
+        t.add_row(f"walls[{i}] {w.kind}", str(n), f"{est.walls[i]:.0f}", escape(p.wall_notes[i]))
     t.add_row("[bold]fluid total", str(len(p.fluid_pos)), f"{sum(est.fluid):.0f}", "")
     t.add_row("[bold]walls total", str(len(p.wall_pos)), f"{sum(est.walls):.0f}", "")
     if p.dummy_pos is not None:

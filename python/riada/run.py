@@ -19,6 +19,7 @@ import json
 import math
 import os
 import platform
+import re
 import shutil
 import signal
 import threading
@@ -190,6 +191,11 @@ class Runner:
         self.t_end = float(t_end if t_end is not None else case.run.t_end)
         out = case.output
         wall_before = 0.0
+        built = getattr(sim, "built", None)
+        if out.probes and built is not None:
+            from .case.build import check_wall_probes
+
+            check_wall_probes(case, built)  # before anything is written
         if resume:
             if rd.path.is_dir():
                 with _writing(rd.lock_file):
@@ -233,11 +239,22 @@ class Runner:
             from .case.build import wall_spacing_near
 
             built = getattr(sim, "built", None)
-            sim.set_probes([p.at for p in out.probes], out.probe_interval, out.probe_dry_S,
-                           kinds=[p.kind for p in out.probes],
-                           radius=[p.radius or case.physics.dp for p in out.probes],
-                           wall_spacing=[wall_spacing_near(case, built, p.at) for p in out.probes],
-                           normals=[p.normal for p in out.probes])
+            try:
+                sim.set_probes([p.at for p in out.probes], out.probe_interval, out.probe_dry_S,
+                               kinds=[p.kind for p in out.probes],
+                               radius=[p.radius or case.physics.dp for p in out.probes],
+                               wall_spacing=[wall_spacing_near(case, built, p.at) for p in out.probes],
+                               normals=[p.normal for p in out.probes])
+            except (RuntimeError, ValueError) as e:  # the engine's refusal, named as the case names it
+                m = re.match(r"wall probe (\d+): (.*)", str(e))
+                if not m:
+                    raise
+                if not resume:
+                    rd.discard(remove_folder=not existed)
+                j = int(m.group(1))
+                raise CaseError(f"output.probes[{j}] ({out.probes[j].name}): {m.group(2)}; put the probe on a "
+                                f"wall face as built (riada check shows the faces moved); nothing was kept in {rd.path}"
+                                if not resume else f"output.probes[{j}] ({out.probes[j].name}): {m.group(2)}") from None
             with _writing(rd.probes):
                 self.probes = TimeSeriesWriter(rd.probes, ["t"] + [f"p_{p.name}" for p in out.probes])
         if out.gauges:

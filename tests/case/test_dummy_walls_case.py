@@ -83,3 +83,77 @@ def test_lobovsky_case_runs_with_dummy_walls():
     assert sim._solver.n_dummy == len(sim.built.dummy_pos) > 0
     d = sim.advance(0.05)
     assert d.n_out == 0 and d.n_crossed_ever == 0 and d.max_v > 0.1
+
+
+OBSTACLE = """schema_version = 1
+dim = 3
+[physics]
+dp = 0.025
+cs_min = 7.0
+boundary = "{boundary}"
+density_filter = "delta_sph_fourtakas2019"
+[[walls]]
+kind = "tank"
+lo = [0.0, 0.0, 0.0]
+hi = [1.6, 0.15, 0.6]
+[[walls]]
+kind = "box"
+lo = [{x0}, 0.0, 0.0]
+hi = [{x1}, 0.15, 0.1]
+[[fluid]]
+kind = "box"
+lo = [0.0, 0.0, 0.0]
+hi = [0.6, 0.15, 0.3]
+[run]
+t_end = 0.01
+"""
+
+
+@pytest.mark.parametrize("boundary", ["dummy_adami2012", "mdbc_english2022"])
+def test_an_off_lattice_box_keeps_its_faces_where_the_case_puts_them(tmp_path, boundary):
+    """Issue 22 item 5: at dp 0.025 a box from x = 0.8245 to 0.9445 (off the fluid
+    lattice) has its dummy face layers on x = 0.8245 and 0.9445, not on the lattice
+    nodes 0.825 / 0.925 inside it; its spacing along x is 0.024, and check's note says so."""
+    (tmp_path / "c.toml").write_text(OBSTACLE.format(boundary=boundary, x0=0.8245, x1=0.9445))
+    p = build_particles(load_case(tmp_path / "c.toml"))
+    d = p.dummy_pos
+    in_box = np.all((d >= [0.8245 - 1e-9, -1e-9, -1e-9]) & (d <= [0.9445 + 1e-9, 0.15 + 1e-9, 0.1 + 1e-9]), axis=1)
+    inner = in_box & (d[:, 2] > 0.01) & (d[:, 1] > 0.01) & (d[:, 1] < 0.14)  # off the tank's floor and side dummies
+    xs = np.unique(np.round(d[inner, 0], 9))
+    np.testing.assert_allclose(xs[[0, -1]], [0.8245, 0.9445], atol=1e-12)
+    np.testing.assert_allclose(np.diff(xs), 0.024, rtol=1e-9)
+    # the upstream face's layer: normals out of the box (-x) on the face's interior
+    face = in_box & (np.abs(d[:, 0] - 0.8245) < 1e-9) & (d[:, 2] > 0.03) & (d[:, 2] < 0.07)
+    face &= (d[:, 1] > 0.03) & (d[:, 1] < 0.12)
+    assert face.sum() > 0
+    np.testing.assert_allclose(p.dummy_normal[face], [[-1.0, 0.0, 0.0]] * int(face.sum()), atol=1e-12)
+    if boundary == "mdbc_english2022":  # mirrored through the face's interface, dp/2 upstream of it
+        np.testing.assert_allclose(p.dummy_ghost[face][:, 0], 0.8245 - 0.025, atol=1e-12)
+    assert "dummy spacing 0.024 x 0.025 x 0.025 m" in p.wall_notes[1]
+    # no fluid within dp/2 of the box, and none inside it
+    f = p.fluid_pos
+    near = np.all((f > [0.8245 - 0.0125, -1, -1]) & (f < [0.9445 + 0.0125, 1, 0.1 + 0.0125]), axis=1)
+    assert not near.any()
+    # the same case runs: nothing crosses the box in a few steps
+    d = Simulation.from_case(load_case(tmp_path / "c.toml", ["run.threads=1"])).step(3)
+    assert d.n_behind_wall == 0 and d.n_crossed_ever == 0
+
+
+def test_a_box_spanning_the_tank_follows_its_snapped_face(tmp_path):
+    """At dp 0.02 the 0.15 m wide tank is built 0.16 m wide (a whole number of dp); a box
+    that spans the width as given spans it as built, and check's notes say what moved."""
+    (tmp_path / "c.toml").write_text(OBSTACLE.format(boundary="dummy_adami2012", x0=1.0, x1=1.12)
+                                     .replace("dp = 0.025", "dp = 0.02"))
+    p = build_particles(load_case(tmp_path / "c.toml"))
+    assert p.wall_notes[0] == p.wall_notes[1] == "faces moved: hi y 0.15 -> 0.16 m"
+    d = p.dummy_pos
+    box = (d[:, 0] > 1.0 + 1e-9) & (d[:, 0] < 1.12 - 1e-9) & (d[:, 2] > 0.05 - 1e-9) & (d[:, 2] < 0.1 + 1e-9)
+    # across the width the box's dummies reach the tank's side dummies: no slot at y = 0.15
+    ys = np.unique(np.round(d[box, 1], 9))
+    assert np.all(np.diff(ys) <= 0.02 + 1e-9) and ys[0] <= 0.0 + 1e-9 and ys[-1] >= 0.16 - 1e-9
+
+
+def test_a_box_thinner_than_half_dp_is_refused_with_dummy_walls(tmp_path):
+    (tmp_path / "c.toml").write_text(OBSTACLE.format(boundary="dummy_adami2012", x0=1.0, x1=1.01))
+    with pytest.raises(CaseError, match=r"walls\[1\]: the box is 0\.01 m thick along x, under dp/2"):
+        build_particles(load_case(tmp_path / "c.toml"))

@@ -69,3 +69,18 @@ def test_run_with_paper_models_and_report(tmp_path):
         assert (rep / png).stat().st_size > 10_000, png
     r = cli("report", tmp_path / "nothing", "--out", rep)
     assert r.returncode == 2 and "not a riada run folder" in r.stderr
+
+
+def test_a_wall_probe_off_every_wall_face_is_refused_by_name(tmp_path):
+    """Issue 22 item 5: a wall probe that finds no wall particle is refused by check and
+    by run with the probe's name, and run leaves no folder behind."""
+    case = tmp_path / "c.toml"
+    case.write_text(
+        (CASES / "dam_break_2d.toml").read_text()
+        + '\n[[output.probes]]\nname = "gate"\nat = [0.3, 0.2]\nkind = "wall"\n')
+    for cmd in (["check", case], ["run", case, "--out", tmp_path / "run"]):
+        r = cli(*cmd)
+        assert r.returncode == 2, r.stdout + r.stderr
+        assert "output.probes[0] (gate): no wall particle within its radius" in " ".join((r.stdout + r.stderr).split())
+        assert "Traceback" not in r.stderr
+    assert not (tmp_path / "run").exists()

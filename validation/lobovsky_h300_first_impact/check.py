@@ -14,11 +14,16 @@ HERE = Path(__file__).resolve().parent
 H, G, RHO = 0.3, 9.81, 1000.0
 X_GATE = 0.60
 BANDS = {"S1": (2.56, 4.46), "S2": (1.82, 2.16), "S3": (1.36, 1.69), "S4": (0.82, 1.24)}
+T_FIRST_IMPACT = 5.7  # the pressure checks look at T < 5.7 (t < 1 s), the first impact and its run-up
+# water levels (SOURCE.md "Water levels"): onset = first h/H > 0.02 (../shared/validation/README.md §6);
+# tolerances chosen before the first run, not from it
+ONSET_TOL, LAYER_RMS_TOL, BORE_TOL = 0.3, 0.05, 0.3
 
 
 def filtered(p):
     """Every probe of probes.csv as P* = p/(rho g H), keyed by its name (S2, W2, ...), on a 0.1 ms
     grid tu and filtered by a 1 ms moving average (the samples come every step, unevenly)."""
+    p = p[p["t"] < T_FIRST_IMPACT / np.sqrt(G / H)]
     t = p["t"].to_numpy()
     tu = np.arange(0.0, t[-1], 1e-4)
     return tu, {c[2:]: smooth(tu, np.interp(tu, t, p[c]) / (RHO * G * H), 1e-3) for c in p.columns if c.startswith("p_")}
@@ -140,3 +145,71 @@ def test_sensor2_plateau(run):
     ax.legend(fontsize=7)
     save_figure(fig, r, "sensor2")
     assert 0.49 <= plateau <= 0.71
+
+
+def onset(T, h, level=0.02):
+    """The first T at which h/H exceeds `level`, linearly interpolated (nan if never)."""
+    k = np.flatnonzero(h > level)
+    if not len(k) or k[0] == 0:
+        return float(T[k[0]]) if len(k) else float("nan")
+    i = k[0]
+    return float(T[i - 1] + (level - h[i - 1]) / (h[i] - h[i - 1]) * (T[i] - T[i - 1]))
+
+
+def test_water_levels_against_fig16(run):
+    """Lobovsky's water levels H1-H4 (Fig. 16) against riada's gauges (gauges.csv).
+    H1 stands in the reservoir (no onset): its h/H on T in [0, 5.5], unaligned. H2-H4: the
+    onset T (first h/H > 0.02) within ONSET_TOL of the experiment's; after aligning the
+    onsets, the RMS of h/H over the thin-layer phase [onset, 5.5] under LAYER_RMS_TOL; and
+    the arrival of the bore reflected from the end wall (first h/H > 0.45 after T = 5.5)
+    within BORE_TOL, where the run reaches it. Both experiment series count: the distance
+    is to the nearer."""
+    case, r = run
+    assert r.gauges is not None and len(r.gauges), "the case's gauges wrote no gauges.csv"
+    T = r.gauges["t"].to_numpy() * np.sqrt(G / H)
+    # the floor's surface: the first fluid layer stands dp above the floor's particles (z = 0)
+    # and each layer stands for dp of water, so 30 layers at dp 0.01 fill z = 0.005 .. 0.305
+    floor = case.walls[0].lo[-1] + 0.5 * case.physics.dp
+    ref = shared_data("lobovsky2014_H300_water_levels.csv")
+    Tr = ref["T"].to_numpy()
+    rows, fails = [], []
+    pl = plt()
+    fig, axs = pl.subplots(4, 1, figsize=(8, 9), sharex=True)
+    for ax, name in zip(axs, ("H1", "H2", "H3", "H4")):
+        h = (r.gauges[f"h_{name}"].to_numpy() - floor) / H
+        series = {c: ref[c].to_numpy() for c in ref.columns if c.startswith(name + "_")}
+        for c, v in series.items():
+            ax.plot(Tr, v, color="0.5", lw=0.7, label=f"experiment {c[len(name) + 1:]}")
+        ax.plot(T, h, lw=1.0, label=f"riada dp = {case.physics.dp}")
+        ax.set(ylabel=f"{name}: h/H", ylim=(0, 1.05))
+        if name == "H1":
+            m = Tr <= min(5.5, T[-1])
+            rms = min(np.sqrt(np.mean((np.interp(Tr[m], T, h) - v[m]) ** 2)) for v in series.values())
+            rows.append(f"H1 RMS {rms:.3f} on T 0-5.5")
+            fails += [f"H1 RMS {rms:.3f}"] if rms > LAYER_RMS_TOL else []
+            ax.legend(fontsize=7, loc="upper right")
+            continue
+        on = onset(T, h)
+        on_ref = {c: onset(Tr, v) for c, v in series.items()}
+        d_on = min((on - o for o in on_ref.values()), key=abs)
+        # the thin layer after the onset, each series aligned on its own onset
+        rms = min(np.sqrt(np.mean((np.interp(Tr[(Tr >= o) & (Tr <= 5.5)] - o + on, T, h)
+                                   - v[(Tr >= o) & (Tr <= 5.5)]) ** 2)) for (c, v), o in zip(series.items(), on_ref.values()))
+        bore = onset(T[T > 5.5], h[T > 5.5], 0.45) if T[-1] > 5.5 else float("nan")
+        bore_ref = {c: onset(Tr[Tr > 5.5], v[Tr > 5.5], 0.45) for c, v in series.items()}
+        d_bore = min((bore - b for b in bore_ref.values()), key=abs)
+        rows.append(f"{name} onset {on:.2f} (experiment {'/'.join(f'{o:.2f}' for o in on_ref.values())}), "
+                    f"layer RMS {rms:.3f}, bore {bore:.2f} (experiment {'/'.join(f'{b:.2f}' for b in bore_ref.values())})")
+        if not abs(d_on) <= ONSET_TOL:
+            fails.append(f"{name} onset off by {d_on:+.2f}")
+        if not rms <= LAYER_RMS_TOL:
+            fails.append(f"{name} layer RMS {rms:.3f}")
+        if T[-1] > max(bore_ref.values()) + BORE_TOL and not abs(d_bore) <= BORE_TOL:
+            fails.append(f"{name} bore off by {d_bore:+.2f}")
+        ax.axvline(on, color="tab:blue", ls=":", lw=0.7)
+        ax.legend(fontsize=7, loc="upper left")
+    axs[-1].set(xlabel="T = t sqrt(g/H) (not aligned)", xlim=(0, max(T[-1], 6)))
+    fig.suptitle(f"Lobovsky H300 water levels (Fig. 16) and riada's gauges, dp = {case.physics.dp}")
+    save_figure(fig, r, "water_levels")
+    print(f"Lobovsky H300 water levels, dp {case.physics.dp}: " + "; ".join(rows))
+    assert not fails, f"water levels outside the tolerances (SOURCE.md): {fails}"

@@ -37,6 +37,7 @@ class Particles:
     fluid_counts: list[int] = field(default_factory=list)   # per [[fluid]] table
     wall_counts: list[int] = field(default_factory=list)    # per [[walls]] table
     removed: list[int] = field(default_factory=list)        # fluid nodes carved out, per [[fluid]]
+    wall_notes: list[str] = field(default_factory=list)     # per [[walls]]: how the built walls differ from the file
 
 
 def _stl_walls(w: WallSTL, spacing: float, base: Path, where: str):
@@ -49,6 +50,26 @@ def _stl_walls(w: WallSTL, spacing: float, base: Path, where: str):
     if w.fluid_side == "inside":
         nrm = -nrm
     return np.asarray(fine.vertices, float), nrm, mesh
+
+
+def _box_as_built(s: SolidBox, tanks: list[tuple[Tank, Tank]]) -> SolidBox:
+    """The box with every face that lies on a face of a tank as given moved with that
+    face when the tank was snapped to a whole number of dp (`tanks`: (given, snapped)
+    pairs), so that a block spanning a 0.15 m wide tank still spans it at 0.16 m."""
+    lo, hi = np.asarray(s.lo, float), np.asarray(s.hi, float)
+    for given, built in tanks:
+        for d in range(len(lo)):
+            for face, g, b in ((lo, given.lo[d], built.lo[d]), (hi, given.hi[d], built.hi[d])):
+                if abs(face[d] - g) <= 1e-9 * (1 + abs(g)):
+                    face[d] = b
+    return s.model_copy(update={"lo": lo.tolist(), "hi": hi.tolist()})
+
+
+def _moved(given, built) -> str:
+    """What building changed in a tank or box: '' or a note naming each face moved."""
+    moves = [f"{side} {'xyz'[d]} {g:g} -> {b:g} m" for side, gv, bv in (("lo", given.lo, built.lo), ("hi", given.hi, built.hi))
+             for d, (g, b) in enumerate(zip(gv, bv)) if abs(g - b) > 1e-9 * (1 + abs(g))]
+    return "faces moved: " + ", ".join(moves) if moves else ""
 
 
 def _solid_box_walls(s: SolidBox, spacing: float, tanks: list[Tank]):
@@ -95,13 +116,17 @@ def _build(case: Case) -> Particles:
     # walls
     wall_pos, wall_nrm, wall_counts, obstacles, stl_solids, stl_pos = [], [], [], [], [], []
     tank_of = dict(tanks)
+    given_built = [(Tank(tuple(case.walls[i].lo), tuple(case.walls[i].hi)), t) for i, t in tanks]
+    boxes = {i: _box_as_built(w, given_built) for i, w in enumerate(case.walls) if isinstance(w, SolidBox)}
+    notes = [_moved(w, tank_of[i]) if i in tank_of else _moved(w, boxes[i]) if i in boxes else ""
+             for i, w in enumerate(case.walls)]
     for i, w in enumerate(case.walls):
         spacing = w.spacing or dp / 2
         if isinstance(w, TankWalls):
             pos, nrm = tank_of[i].wall_particles(spacing)
         elif isinstance(w, SolidBox):
-            pos, nrm = _solid_box_walls(w, spacing, [t for _, t in tanks])
-            obstacles.append((np.asarray(w.lo) - 0.5 * dp, np.asarray(w.hi) + 0.5 * dp))
+            pos, nrm = _solid_box_walls(boxes[i], spacing, [t for _, t in tanks])
+            obstacles.append((np.asarray(boxes[i].lo) - 0.5 * dp, np.asarray(boxes[i].hi) + 0.5 * dp))
         else:
             pos, nrm, mesh = _stl_walls(w, spacing, base, f"walls[{i}]")
             stl_pos.append(pos)
@@ -113,7 +138,7 @@ def _build(case: Case) -> Particles:
         wall_pos.append(pos)
         wall_nrm.append(nrm)
         wall_counts.append(len(pos))
-    dummy_pos, dummy_nrm, dummy_ghost = _dummies(case, tanks, origin) if p.uses_dummies else (None, None, None)
+    dummy_pos, dummy_nrm, dummy_ghost = _dummies(case, tanks, boxes, notes) if p.uses_dummies else (None, None, None)
     wall_pos = np.concatenate(wall_pos) if wall_pos else np.zeros((0, dim))
     wall_nrm = np.concatenate(wall_nrm) if wall_nrm else np.zeros((0, dim))
     # tanks and boxes are carved analytically; STL walls by distance to their particles
@@ -198,7 +223,7 @@ def _build(case: Case) -> Particles:
         rng = np.random.default_rng(case.run.perturb_seed)
         fluid_vel = fluid_vel + rng.uniform(-case.run.perturb_velocity, case.run.perturb_velocity, fluid_vel.shape)
     return Particles(fluid_pos, fluid_vel, np.concatenate(frho), wall_pos, wall_nrm, domain, dummy_pos, dummy_nrm,
-                     dummy_ghost, counts, wall_counts, removed)
+                     dummy_ghost, counts, wall_counts, removed, notes)
 
 
 def _check_coincident(blocks: list[np.ndarray], origin, dp: float) -> None:
@@ -239,13 +264,15 @@ def _check_clear_of_walls(fluid_pos: np.ndarray, counts: list[int], wall_pos: np
                         f"particles, e.g. at {np.round(fluid_pos[a], 6).tolist()}; move the block off the wall")
 
 
-def _dummies(case: Case, tanks, origin) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+def _dummies(case: Case, tanks, boxes: dict, notes: list[str]) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
     """Dummy wall particles of every tank and solid box (physics.boundary =
     "dummy_adami2012" or "mdbc_english2022"): the lattice nodes on their faces and
-    behind them, their normals and, for mDBC, their ghost nodes. A node two items share
-    (a box standing on a tank's floor) is kept once, with the ghost node of the first.
-    STL walls have no lattice to fill behind them. `origin`: the fluid lattice's anchor
-    (_build)."""
+    behind them, their normals and, for mDBC, their ghost nodes. A tank's dummies are
+    nodes of the fluid lattice; a box's lie on its own lattice, anchored on its faces
+    as built (`boxes`), so that every face is where the case puts it. Where two items
+    meet (a box standing on a tank's floor) a dummy closer than dp/2 to one of an earlier
+    item is left out, with its ghost node. STL walls have no lattice to fill behind them.
+    A box whose dummy spacing differs from dp gets a note (`notes`, per [[walls]])."""
     p = case.physics
     dp, layers = p.dp, p.resolved_dummy_layers
     tank_of = dict(tanks)
@@ -255,21 +282,27 @@ def _dummies(case: Case, tanks, origin) -> tuple[np.ndarray, np.ndarray, np.ndar
             q, n = tank_of[i].dummy_particles(dp, layers)
             g = tank_of[i].ghost_nodes(q, dp)
         elif isinstance(w, SolidBox):
-            q, n = _solid_box_dummies(w, dp, layers, origin)
-            g = _solid_box_ghosts(w, q, dp, floors=[t.lo[-1] for t in tank_of.values()])
+            q, n, spacing = _solid_box_dummies(boxes[i], dp, layers, f"walls[{i}]")
+            g = _solid_box_ghosts(boxes[i], q, dp, floors=[t.lo[-1] for t in tank_of.values()])
+            if np.any(np.abs(spacing / dp - 1) > 1e-6):
+                notes[i] = "; ".join(x for x in (notes[i], "dummy spacing " + " x ".join(f"{x:.4g}" for x in spacing)
+                                                  + f" m (dp {dp:g}), so that every face lies on the box") if x)
         else:
             raise CaseError(f"walls[{i}]: physics.boundary = {p.boundary!r} supports tanks and solid boxes, "
                             "not STL walls (use boundary = 'lennard_jones')")
+        if pos and len(q):
+            from scipy.spatial import cKDTree
+
+            d, _ = cKDTree(np.concatenate(pos)).query(q, distance_upper_bound=0.5 * dp)
+            fresh = ~np.isfinite(d)
+            q, n, g = q[fresh], n[fresh], g[fresh]
         pos.append(q)
         nrm.append(n)
         ghost.append(g)
     mdbc = p.boundary == "mdbc_english2022"
     if not pos:
         return np.zeros((0, case.dim)), np.zeros((0, case.dim)), np.zeros((0, case.dim)) if mdbc else None
-    pos, nrm, ghost = np.concatenate(pos), np.concatenate(nrm), np.concatenate(ghost)
-    _, first = np.unique(np.round(pos / dp).astype(np.int64), axis=0, return_index=True)
-    first.sort()
-    return pos[first], nrm[first], ghost[first] if mdbc else None
+    return np.concatenate(pos), np.concatenate(nrm), np.concatenate(ghost) if mdbc else None
 
 
 def _solid_box_ghosts(s: SolidBox, points: np.ndarray, dp: float, floors=()) -> np.ndarray:
@@ -289,23 +322,34 @@ def _solid_box_ghosts(s: SolidBox, points: np.ndarray, dp: float, floors=()) -> 
     return points - 2.0 * np.where(out_lo, d_lo, 0.0) + 2.0 * np.where(out_hi, d_hi, 0.0)
 
 
-def _solid_box_dummies(s: SolidBox, dp: float, layers: int, origin) -> tuple[np.ndarray, np.ndarray]:
-    """Lattice nodes inside a solid box within `layers` planes of its faces (the faces
-    included), with unit normals out of the box towards its nearest face(s)."""
+def _solid_box_dummies(s: SolidBox, dp: float, layers: int, where: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Dummies of a solid box: the nodes of a lattice anchored on its faces, within
+    `layers` planes of them (the faces included), with unit normals out of the box
+    towards its nearest face(s), and the lattice's spacing per axis. Each axis holds a
+    whole number of spacings, the one nearest dp: a box 0.12 m long at dp 0.025 gets
+    0.024 m, every face on the geometry (docs/theory/walls.md "Solid boxes")."""
     lo, hi = np.asarray(s.lo, float), np.asarray(s.hi, float)
-    pts = fill_box(lo - 0.5 * dp, hi + 0.5 * dp, dp, origin=origin)
-    pts = pts[np.all((pts >= lo - 1e-6 * dp) & (pts <= hi + 1e-6 * dp), axis=1)]
-    d_lo, d_hi = pts - lo, hi - pts  # depth behind each face
+    n = np.maximum(1, np.round((hi - lo) / dp)).astype(int)  # spacings per axis
+    spacing = (hi - lo) / n
+    thin = np.flatnonzero(spacing < 0.5 * dp)
+    if len(thin):
+        d = int(thin[0])
+        raise CaseError(f"{where}: the box is {hi[d] - lo[d]:g} m thick along {'xyz'[d]}, under dp/2 = {0.5 * dp:g} m: "
+                        "dummy walls cannot stand for it at this dp; make it thicker, use a smaller dp, or "
+                        "physics.boundary = 'lennard_jones'")
+    k = np.meshgrid(*[np.arange(m + 1) for m in n], indexing="ij")
+    idx = np.stack([a.ravel() for a in k], axis=1)
+    d_lo, d_hi = idx, n - idx  # planes behind each face
     depth = np.minimum(d_lo, d_hi).min(axis=1)
-    keep = depth < (layers - 0.5) * dp
-    pts, d_lo, d_hi, depth = pts[keep], d_lo[keep], d_hi[keep], depth[keep]
+    keep = depth < layers
+    idx, d_lo, d_hi, depth = idx[keep], d_lo[keep], d_hi[keep], depth[keep]
+    pts = lo + idx * spacing
     nrm = np.zeros_like(pts)
-    near = 0.5 * dp
-    nrm -= (d_lo <= depth[:, None] + near) * 1.0  # nearest faces: out of the box is -e_d at lo, +e_d at hi
-    nrm += (d_hi <= depth[:, None] + near) * 1.0
+    nrm -= (d_lo == depth[:, None]) * 1.0  # nearest faces: out of the box is -e_d at lo, +e_d at hi
+    nrm += (d_hi == depth[:, None]) * 1.0
     zero = np.linalg.norm(nrm, axis=1) == 0
     nrm[zero, -1] = 1.0
-    return pts, nrm / np.linalg.norm(nrm, axis=1, keepdims=True)
+    return pts, nrm / np.linalg.norm(nrm, axis=1, keepdims=True), spacing
 
 
 def wall_spacing_near(case: Case, built: Particles | None, point) -> float:
@@ -317,3 +361,30 @@ def wall_spacing_near(case: Case, built: Particles | None, point) -> float:
     i = int(np.argmin(np.sum((built.wall_pos - np.asarray(point, float)) ** 2, axis=1)))
     table = int(np.searchsorted(np.cumsum(built.wall_counts), i, side="right"))
     return case.walls[table].spacing or default
+
+
+def check_wall_probes(case: Case, built: Particles) -> None:
+    """A wall probe (kind = "wall") reads the wall particles within its radius on the
+    face of the wall particle nearest to it (dummies with dummy walls). One with no
+    wall particle near enough for that is refused here, by name, before a run writes
+    anything: the nearest must lie within sqrt(radius^2 + tol^2), tol being the engine's
+    off-face tolerance (solver/probes.hpp)."""
+    dp = case.physics.dp
+    dummies = case.physics.uses_dummies
+    walls = built.dummy_pos if dummies else built.wall_pos
+    for j, pr in enumerate(case.output.probes):
+        if pr.kind != "wall":
+            continue
+        where = f"output.probes[{j}] ({pr.name})"
+        if walls is None or not len(walls):
+            raise CaseError(f"{where}: a wall probe needs wall particles, and the case has none")
+        at = np.asarray(pr.at, float)
+        d2 = np.sum((walls - at) ** 2, axis=1)
+        k = int(np.argmin(d2))
+        R = pr.radius or dp
+        tol = 0.25 * (dp if dummies else wall_spacing_near(case, built, at))
+        if d2[k] > R * R + tol * tol:
+            moved = [n for n in built.wall_notes if n]
+            raise CaseError(f"{where}: no wall particle within its radius ({R:g} m) of {np.round(at, 6).tolist()}: "
+                            f"the nearest is {np.sqrt(d2[k]):.4g} m away, at {np.round(walls[k], 6).tolist()}; put "
+                            "the probe on a wall face as built" + (f" ({'; '.join(moved)})" if moved else ""))
