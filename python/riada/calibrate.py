@@ -16,6 +16,19 @@ The result is the upper end hi: the smallest tried value that reaches the target
 count; `exact` says whether some tried value gave exactly the target. Every run keeps
 its own run folder under `out`, and results.csv lists them all.
 
+Ensembles (issue 24): a single run's count is a coin toss near a step (H30 at dp 0.02
+with its calibrated coefficient gave 7, 7, 6 under 1e-6 m/s of initial noise), so
+bisection on single runs cannot resolve a coefficient more finely than that spread.
+With `ensemble = N` > 1 every trial value runs N members, each with its own
+`run.perturb_seed` (1..N) and `run.perturb_velocity = perturb` of noise on the initial
+velocities (the same physics, other round-off), in <param>_<value>/member_<k>/. The
+trial's count is the members' median (a member that blew up or escaped counts as
+over-corrected, above every count), and it reaches the target when that median does,
+or, with `need = p`, when at least the fraction p of its members do. The result is
+still a bracket [lo, hi]; results.csv gives every member's count, so the spread at both
+ends is read off it (Calibration.spread). `max_runs` counts trial values: each costs N
+whole runs.
+
 Batches (issue 6): with `batch = k` > 1 each round evaluates k values at once (on a
 Dask cluster: `riada calibrate --workers k` or `--scheduler`): bracketing tries k
 successive powers of `grow` per round (the first round starts with 0), bisection k
@@ -29,6 +42,7 @@ from __future__ import annotations
 import csv
 import math
 import os
+import statistics
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
@@ -44,9 +58,31 @@ class Trial:
     run_dir: str
     wall_s: float = 0.0
     e_injected: float = 0.0
+    members: list[int | None] | None = None  # an ensemble trial: each member's count (None: blew up/escaped)
+    need: float | None = None                # ensemble: the fraction of members that must reach; None: the median
 
     def reaches(self, target: int) -> bool:
+        if self.members is not None and self.need is not None:
+            return self.reaching(target) >= self.need - 1e-12
         return self.impacts is None or self.impacts >= target
+
+    def reaching(self, target: int) -> float:
+        """The fraction of the members (1 or 0 for a single run) that reach `target`."""
+        counts = self.members if self.members is not None else [self.impacts]
+        return sum(c is None or c >= target for c in counts) / len(counts)
+
+
+def ensemble_trial(value: float, members: list[Trial], need: float | None = None, run_dir: str = "") -> Trial:
+    """One trial of an ensemble from its members' runs: the median count (the lower
+    median for an even N; a member that blew up or escaped ranks above every count, and
+    is the median's None if the median falls on one), the wall time summed, the median
+    injected energy, and the status 'finished' or how many members did not finish."""
+    counts = [m.impacts for m in members]
+    med = statistics.median_low([math.inf if c is None else c for c in counts])
+    bad = sum(m.status != "finished" for m in members)
+    status = "finished" if not bad else f"{bad} of {len(members)} not finished ({', '.join(sorted({m.status for m in members if m.status != 'finished'}))})"
+    return Trial(value, None if med == math.inf else int(med), status, run_dir, sum(m.wall_s for m in members),
+                 statistics.median(m.e_injected for m in members), counts, need)
 
 
 @dataclass
@@ -62,20 +98,43 @@ class Calibration:
     def value(self) -> float | None:
         return self.hi
 
+    def spread(self) -> str:
+        """The members' counts at both ends of the bracket (ensembles), e.g.
+        'at 0.2: 7 7 7 6 7 (80 % reach 7); at 0.17: 6 6 7 6 6 (20 %)'."""
+        out = []
+        for v in (self.hi, self.lo):
+            t = next((t for t in self.trials if v is not None and t.value == v), None)
+            if t is None:
+                continue
+            counts = " ".join("x" if c is None else str(c) for c in (t.members or [t.impacts]))
+            out.append(f"at {v:.6g}: {counts} ({100 * t.reaching(self.target):.0f} % reach {self.target})")
+        return "; ".join(out)
+
 
 def _fmt(v: float) -> str:
     return f"{v:.6g}"
 
 
+def trial_dir(out: Path, param: str, value: float) -> Path:
+    return out / f"{param.split('.')[-1]}_{_fmt(value)}"
+
+
 def run_trial(case_path: Path, overrides: list[str], param: str, value: float, out: Path, threads: int | None,
-              impact_kw: dict | None = None, callback=None) -> Trial:
-    """One whole run with `param` = value, in out/<param>=<value>/; an existing finished
-    run there is read instead of run again."""
+              impact_kw: dict | None = None, callback=None, member: int | None = None,
+              perturb: float = 1e-6) -> Trial:
+    """One whole run with `param` = value, in out/<param>_<value>/ (an ensemble's
+    member k: in out/<param>_<value>/member_<k>/, with run.perturb_seed = k and
+    run.perturb_velocity = perturb); an existing finished run there is read instead of
+    run again."""
     from .io import read_run
     from .simulation import Simulation
 
-    run_dir = out / f"{param.split('.')[-1]}_{_fmt(value)}"
-    case = load_case(case_path, [*overrides, f"{param}={value!r}"])
+    run_dir = trial_dir(out, param, value)
+    overrides = [*overrides, f"{param}={value!r}"]
+    if member is not None:
+        run_dir = run_dir / f"member_{member}"
+        overrides += [f"run.perturb_velocity={perturb!r}", f"run.perturb_seed={member}"]
+    case = load_case(case_path, overrides)
     if not (run_dir / "run.json").exists() or read_run(run_dir).info.get("status") != "finished":
         if run_dir.exists():
             import shutil
@@ -107,7 +166,9 @@ def calibrate(case_path: str | Path, target: int, param: str = "physics.correcti
               max_runs: int = 12, threads: int | None = None,
               evaluate: Callable[[float], Trial] | None = None,
               progress: Callable[[Trial], None] | None = None, run_callback=None, batch: int = 1,
-              evaluate_many: Callable[[list[float]], list[Trial]] | None = None) -> Calibration:
+              evaluate_many: Callable[[list[float]], list[Trial]] | None = None,
+              ensemble: int = 1, perturb: float = 1e-6, need: float | None = None,
+              evaluate_member: Callable[[float, int], Trial] | None = None) -> Calibration:
     case_path, out = Path(case_path), Path(out)
     if target < 1:
         raise CaseError(f"--target-impacts must be >= 1, got {target}")
@@ -115,8 +176,17 @@ def calibrate(case_path: str | Path, target: int, param: str = "physics.correcti
         raise CaseError("need start > 0, grow > 1 and 0 < rtol < 1")
     if batch < 1:
         raise CaseError(f"batch must be >= 1, got {batch}")
+    if ensemble < 1 or (ensemble > 1 and not perturb > 0):
+        raise CaseError(f"--ensemble must be >= 1 and its --perturb > 0, got {ensemble} and {perturb}")
+    if need is not None and not (0 < need <= 1):
+        raise CaseError(f"--need must be a fraction in (0, 1], got {need}")
     load_case(case_path, [*(overrides or []), f"{param}={start!r}"])  # fails early on a bad case or param
     out.mkdir(parents=True, exist_ok=True)
+    if ensemble > 1 and evaluate is None:
+        member = evaluate_member or (lambda v, k: run_trial(case_path, overrides or [], param, v, out, threads,
+                                                            callback=run_callback, member=k, perturb=perturb))
+        evaluate = lambda v: ensemble_trial(v, [member(v, k) for k in range(1, ensemble + 1)], need,  # noqa: E731
+                                            str(trial_dir(out, param, v)))
     ev = evaluate or (lambda v: run_trial(case_path, overrides or [], param, v, out, threads, callback=run_callback))
     many = evaluate_many or (lambda vs: [ev(v) for v in vs])
     trials: list[Trial] = []
@@ -173,15 +243,21 @@ def calibrate(case_path: str | Path, target: int, param: str = "physics.correcti
 
 
 def dask_evaluator(case_path: str | Path, overrides: list[str], param: str, out: str | Path, threads: int | None,
-                   client) -> Callable[[list[float]], list[Trial]]:
-    """Evaluate a round of trial values as Dask tasks (one whole run each), results in
-    the order of the values. A run whose worker dies is rescheduled by the scheduler."""
+                   client, ensemble: int = 1, perturb: float = 1e-6,
+                   need: float | None = None) -> Callable[[list[float]], list[Trial]]:
+    """Evaluate a round of trial values as Dask tasks (one whole run each; an ensemble's
+    members are tasks of their own, all of a round's at once), results in the order of
+    the values. A run whose worker dies is rescheduled by the scheduler."""
     case_path, out = Path(case_path).resolve(), Path(out).resolve()
 
     def many(values: list[float]) -> list[Trial]:
-        futs = [client.submit(run_trial, case_path, list(overrides), param, v, out, threads, pure=False)
-                for v in values]
-        return client.gather(futs)
+        if ensemble == 1:
+            futs = [client.submit(run_trial, case_path, list(overrides), param, v, out, threads, pure=False)
+                    for v in values]
+            return client.gather(futs)
+        futs = [[client.submit(run_trial, case_path, list(overrides), param, v, out, threads, member=k, perturb=perturb,
+                               pure=False) for k in range(1, ensemble + 1)] for v in values]
+        return [ensemble_trial(v, client.gather(f), need, str(trial_dir(out, param, v))) for v, f in zip(values, futs)]
 
     return many
 
@@ -189,10 +265,13 @@ def dask_evaluator(case_path: str | Path, overrides: list[str], param: str, out:
 def _write_table(path: Path, param: str, trials: list[Trial]) -> None:
     with path.open("w", newline="", encoding="utf-8") as fh:
         w = csv.writer(fh)
-        w.writerow([param, "impacts", "status", "e_injected_J", "wall_s", "run_dir"])
+        ens = any(t.members is not None for t in trials)
+        # an ensemble: impacts is the members' median, members each one's count (x: blew up/escaped)
+        w.writerow([param, "impacts", "status", "e_injected_J", "wall_s", "run_dir"] + (["members"] if ens else []))
         for t in sorted(trials, key=lambda t: t.value):
             w.writerow([t.value, "" if t.impacts is None else t.impacts, t.status, round(t.e_injected, 4),
-                        round(t.wall_s, 1), _relative(t.run_dir, path.parent)])
+                        round(t.wall_s, 1), _relative(t.run_dir, path.parent)]
+                       + ([" ".join("x" if c is None else str(c) for c in (t.members or []))] if ens else []))
 
 
 def _relative(run_dir: str, base: Path) -> str:

@@ -191,6 +191,9 @@ def calibrate(case: Annotated[Path, typer.Argument(help="case file (TOML); its r
               threads: Annotated[Optional[int], typer.Option(help="OpenMP threads per run")] = None,
               workers: Annotated[Optional[int], typer.Option("--workers", help="run rounds of this many trials at once on a Dask LocalCluster")] = None,
               scheduler: Annotated[Optional[str], typer.Option("--scheduler", help="run the rounds on an existing Dask cluster (tcp://HOST:PORT); one trial per worker")] = None,
+              ensemble: Annotated[int, typer.Option("--ensemble", help="members per trial value, each with its own run.perturb_seed; the trial's count is their median")] = 1,
+              perturb: Annotated[float, typer.Option("--perturb", help="with --ensemble: the members' initial velocity noise (m/s, run.perturb_velocity)")] = 1e-6,
+              need: Annotated[Optional[float], typer.Option("--need", help="with --ensemble: reach the target when this fraction of the members reach it (default: the median)")] = None,
               set_: SetOpt = None):
     """Find the smallest value of PARAM at which CASE reaches TARGET end-wall impacts by
     its t_end (bracketing, then bisection over whole runs; riada/calibrate.py). With
@@ -205,6 +208,9 @@ def calibrate(case: Annotated[Path, typer.Argument(help="case file (TOML); its r
 
     def show(t):
         got = "blew up/escaped" if t.impacts is None else f"{t.impacts} impacts"
+        if t.members is not None:
+            got = (f"median {got}, members " + " ".join("x" if c is None else str(c) for c in t.members)
+                   + f" ({100 * t.reaching(target_impacts):.0f} % reach {target_impacts})")
         out.print(f"  {param} = {t.value:.6g}: {got} ({t.status}, {t.wall_s:.0f} s wall)", highlight=False)
 
     last = [0.0]
@@ -221,13 +227,13 @@ def calibrate(case: Annotated[Path, typer.Argument(help="case file (TOML); its r
         from .sweep import dask_client
 
         client, cluster = dask_client(scheduler, workers, threads or 1)
-        batch = workers or max(1, len(client.scheduler_info()["workers"]))
-        many = dask_evaluator(case, set_ or [], param, out_dir, threads, client)
+        batch = max(1, (workers or max(1, len(client.scheduler_info()["workers"]))) // ensemble)
+        many = dask_evaluator(case, set_ or [], param, out_dir, threads, client, ensemble, perturb, need)
         out.print(f"  rounds of {batch} trials on {scheduler or 'a LocalCluster'}", highlight=False)
     try:
         res = run_calibration(case, target_impacts, param, out_dir, set_ or [], start=start, grow=grow, rtol=rtol,
                               max_runs=max_runs, threads=threads, progress=show, run_callback=running,
-                              batch=batch, evaluate_many=many)
+                              batch=batch, evaluate_many=many, ensemble=ensemble, perturb=perturb, need=need)
     except CaseError as e:
         _fail(e)
     except KeyboardInterrupt as e:
@@ -243,8 +249,11 @@ def calibrate(case: Annotated[Path, typer.Argument(help="case file (TOML); its r
                   f"within {max_runs} runs; see {out_dir / 'results.csv'}")
         raise typer.Exit(1)
     note = "" if res.exact else " (no trial gave exactly the target: the count jumps over it)"
+    runs = f"{len(res.trials)} runs" if ensemble == 1 else f"{len(res.trials)} trials of {ensemble} members"
     out.print(f"[bold green]calibrated[/]: {param} = {res.hi:.6g} (bracket [{res.lo:.6g}, {res.hi:.6g}], "
-              f"{len(res.trials)} runs){note}; table: {out_dir / 'results.csv'}", highlight=False)
+              f"{runs}){note}; table: {out_dir / 'results.csv'}", highlight=False)
+    if ensemble > 1:
+        out.print(f"  spread: {res.spread()}", highlight=False)
 
 
 @app.command()

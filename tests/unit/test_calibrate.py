@@ -126,3 +126,80 @@ def test_results_table_names_run_folders_relative_to_itself(tmp_path):
     dirs = [r.split(",")[-1] for r in rows]
     assert len(dirs) >= 3 and dirs[:2] == ["coef_0", "coef_0.25"]
     assert all(d.startswith("coef_") and "/" not in d for d in dirs), dirs
+
+
+def members_fake(step, spread=0.05, blow_up_member=None):
+    """Member k of 5 reaches 7 impacts from v = step * (1 + spread (k - 3)) on (6 below):
+    the median member is k = 3, the fourth-easiest k = 4 (seeds 1..5, a noisy step)."""
+    calls = []
+
+    def member(v, k):
+        calls.append((v, k))
+        if k == blow_up_member and v > 0:
+            return Trial(v, None, "failed", "")
+        return Trial(v, 7 if v >= step * (1 + spread * (k - 3)) else 6, "finished", "", wall_s=1.0)
+
+    return member, calls
+
+
+def test_ensemble_calibration_brackets_the_median_member(tmp_path):
+    """--ensemble 5: every trial value runs members 1..5; the count is their median, so
+    the bracket holds the median member's step, and results.csv lists every member."""
+    member, calls = members_fake(2.7)
+    res = calibrate(CASE, 7, out=tmp_path, start=1.0, grow=4.0, rtol=0.02, max_runs=20, ensemble=5,
+                    evaluate_member=member)
+    assert res.lo < 2.7 <= res.hi and res.hi - res.lo <= 0.02 * res.hi
+    values = sorted({v for v, _ in calls})
+    assert len(calls) == 5 * len(values) and sorted(k for v, k in calls if v == 0.0) == [1, 2, 3, 4, 5]
+    hi = next(t for t in res.trials if t.value == res.hi)
+    assert hi.impacts == 7 and hi.members.count(7) >= 3 and hi.wall_s == 5.0
+    assert f"at {res.hi:.6g}: " in res.spread() and "% reach 7" in res.spread()
+    rows = (tmp_path / "results.csv").read_text().splitlines()
+    assert rows[0].endswith(",members") and rows[1].startswith("0.0,6,finished") and rows[1].endswith(",6 6 6 6 6")
+
+
+def test_ensemble_with_need_brackets_that_fraction(tmp_path):
+    """need = 0.8: 4 of the 5 members must reach the target, so the step is member 4's."""
+    member, _ = members_fake(2.7)
+    res = calibrate(CASE, 7, out=tmp_path, start=1.0, grow=4.0, rtol=0.01, max_runs=30, ensemble=5, need=0.8,
+                    evaluate_member=member)
+    assert res.lo < 2.7 * 1.05 <= res.hi and res.hi - res.lo <= 0.01 * res.hi
+
+
+def test_an_ensemble_member_that_blows_up_counts_as_over_corrected(tmp_path):
+    member, _ = members_fake(2.7, blow_up_member=5)
+    res = calibrate(CASE, 7, out=tmp_path, start=1.0, grow=4.0, rtol=0.02, max_runs=20, ensemble=5,
+                    evaluate_member=member)
+    # member 5 (whose step was the highest) ranks above every count wherever v > 0, so the
+    # median reaches 7 once two of members 1-4 do: from member 2's step, 2.7 * 0.95, on
+    assert res.lo < 2.7 * 0.95 <= res.hi < 2.7
+    hi = next(t for t in res.trials if t.value == res.hi)
+    assert None in hi.members and hi.status.startswith("1 of 5 not finished")
+    assert " x" in (tmp_path / "results.csv").read_text()
+
+
+def test_ensemble_options_are_checked(tmp_path):
+    from riada import CaseError
+
+    with pytest.raises(CaseError, match="--ensemble"):
+        calibrate(CASE, 7, out=tmp_path, ensemble=0)
+    with pytest.raises(CaseError, match="--need"):
+        calibrate(CASE, 7, out=tmp_path, ensemble=3, need=1.5)
+
+
+@pytest.mark.slow
+def test_cli_calibrates_a_tiny_2d_case_by_ensemble(tmp_path):
+    # as test_cli_calibrates_a_tiny_2d_case with 2 members: each in its own perturbed run folder
+    r = subprocess.run([sys.executable, "-m", "riada.cli", "calibrate", str(CASE), "--target-impacts", "1",
+                        "--out", str(tmp_path / "cal"), "--threads", "1", "--ensemble", "2", "--set", "physics.dp=0.04",
+                        "--set", "run.t_end=1.0", "--set", "physics.correction.kind=energy"],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "calibrated" in r.stdout and "members 1 1" in r.stdout and "spread: at 0: 1 1 (100 % reach 1)" in r.stdout
+    import json
+
+    for k in (1, 2):
+        info = json.loads((tmp_path / "cal" / "coef_0" / f"member_{k}" / "run.json").read_text())
+        assert info["status"] == "finished"
+    resolved = (tmp_path / "cal" / "coef_0" / "member_2" / "case.resolved.toml").read_text()
+    assert "perturb_seed = 2" in resolved and "perturb_velocity = 1e-06" in resolved
