@@ -90,6 +90,7 @@ void Solver<Dim, Kernel, B>::gather_rates(bool wall_check, bool shift, bool vort
   f.inv_C_lj2 = p_.C_lj > 0 ? Real(1.0 / (p_.C_lj * p_.C_lj)) : Real(0);
   f.inv_C_ac2 = p_.C_ac > 0 ? Real(1.0 / (p_.C_ac * p_.C_ac)) : Real(0);
   f.behind = wall_check ? fl_.behind.data() : nullptr;
+  f.dudt_heat = p_.correction_kind == CorrectionKind::dissipation;
   ++gather_passes_[walk_ == backend::GatherWalk::direct ? 0 : 1];
   B::gather_rates(f, fl_.n_active, walk_);
   // behind-wall flags of this state -> ids that ever crossed; inactive (out-of-box)

@@ -21,6 +21,9 @@ CASES = {
                                     "viscosity": "alpha_vor"},
     "fourtakas": {"density_filter": "delta_sph_fourtakas2019"},
     "dummy_walls+fourtakas": {"boundary": "dummy_adami2012", "density_filter": "delta_sph_fourtakas2019"},
+    "dummy_walls+fourtakas+dissipation": {"boundary": "dummy_adami2012", "density_filter": "delta_sph_fourtakas2019",
+                                          "correction": {"kind": "dissipation", "coef": 0.5}},
+    "alpha_vor+dissipation": {"viscosity": "alpha_vor", "correction": {"kind": "dissipation", "coef": 0.5}},
 }
 
 
@@ -61,6 +64,8 @@ def rates(sim, direct):
     out = {k: np.array(getattr(s, k)(), dtype=np.float64) for k in ("drdt", "dvdt", "drho")}
     if s.vorticity() is not None:
         out["vorticity"] = np.array(s.vorticity(), dtype=np.float64)
+    if s.dudt() is not None:  # U_corr's du/dt: eq. 17, or the viscous heating (kind dissipation)
+        out["dudt"] = np.array(s.dudt(), dtype=np.float64)
     s._set_direct_gather(False)
     return out
 

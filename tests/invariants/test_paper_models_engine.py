@@ -83,7 +83,7 @@ def test_alpha_vor_changes_the_flow_and_reports_vorticity():
     assert not np.array_equal(a.get_state()["position"], b.get_state()["position"])
 
 
-@pytest.mark.parametrize("kind,coef", [("paper", 20.0), ("energy", 0.5)])
+@pytest.mark.parametrize("kind,coef", [("paper", 20.0), ("energy", 0.5), ("dissipation", 0.5)])
 def test_injected_energy_is_exactly_the_kinetic_energy_added(kind, coef):
     a, b = dam_break_2d(), dam_break_2d()
     a.advance(0.3)
@@ -105,6 +105,32 @@ def test_injected_energy_is_exactly_the_kinetic_energy_added(kind, coef):
     cos = np.sum(va[moved] * vb[moved], axis=1) / (sa[moved] * sb[moved])
     assert np.all(cos > 1 - 1e-5)  # ... along its own velocity
     assert va0.shape == va.shape
+
+
+@pytest.mark.parametrize("walls", ["lennard_jones", "dummy_adami2012"])
+def test_dissipation_kind_du_dt_is_the_heat_the_viscosity_takes_out(walls):
+    """U_corr kind "dissipation" (docs/theory/ucorr.md): its du_a/dt is the artificial
+    viscosity's heating, 1/2 sum_b m Pi_ab v_ab . grad_a W_ab (+ the whole of each
+    dummy pair's). Summed, it must be the kinetic energy the viscous force removes,
+    -sum_a m v_a . (dv_a/dt)_visc, where (dv/dt)_visc is the acceleration with alpha
+    less the acceleration with alpha = 0, from the same state (one gather each)."""
+    filt = "delta_sph_fourtakas2019" if walls != "lennard_jones" else "none"
+    sim = riada.setups.lobovsky_dam_break(H=0.3, dp=0.02, dim=2, threads=1, boundary=walls, density_filter=filt,
+                                          alpha=0.05, correction={"kind": "dissipation", "coef": 0.0})
+    sim.advance(0.3)  # shear, a free surface, impacts on the floor
+    s = sim._solver
+    s.evaluate_rates()
+    m = sim.mass
+    v = sim.fields["velocity"].astype(float)
+    heat = np.array(s.dudt(), dtype=float)
+    acc = np.array(s.dvdt(), dtype=float).T
+    sim.update_params(alpha=0.0)
+    s.evaluate_rates()
+    assert np.all(np.array(s.dudt()) == 0.0)  # no viscosity, no heat
+    acc0 = np.array(s.dvdt(), dtype=float).T
+    removed = -m * np.sum(v * (acc - acc0))
+    assert heat.min() >= 0.0 and heat.max() > 0.0
+    assert m * heat.sum() == pytest.approx(removed, rel=1e-3)
 
 
 def test_correction_with_zero_coefficient_changes_nothing():

@@ -47,6 +47,26 @@ def history_in_band(Ta, P2, ref, a, b):
     return f"T {a}-{b}: {100 * inside.mean():.0f} % in, RMS {rms:.3f}"
 
 
+def impulses(probes, name, window=0.04):
+    """The impulse per area (Pa s) at a sensor over `window` s after its onset (first
+    P* > 0.1), unfiltered, riada's against the experiment's event 5 (20 kHz): what a
+    structure slower than the pulse feels, whatever the pulse's shape."""
+    ev = shared_data("lobovsky2014_H300_pressure_event5.csv")
+    scale = np.sqrt(H / G)  # t = T scale
+
+    def one(t, P):
+        on = t[np.argmax(P > 0.1)]
+        m = (t >= on) & (t <= on + window)
+        return np.trapezoid(P[m], t[m]) * RHO * G * H
+
+    p = probes[probes["t"] < T_FIRST_IMPACT * scale]
+    t = p["t"].to_numpy()
+    tu = np.arange(0.0, t[-1], 2e-5)
+    mine = one(tu, np.interp(tu, t, p[f"p_{name}"]) / (RHO * G * H))
+    theirs = one(ev["T"].to_numpy() * scale, ev[f"P{name[1:]}"].to_numpy())
+    return f"{name} {mine:.0f} (experiment {theirs:.0f})"
+
+
 def case_on_built_wall():
     case = load(HERE / "case.toml")
     x_wall = float(riada.case.build_particles(case).wall_pos[:, 0].max())
@@ -104,6 +124,8 @@ def test_wall_pressures_against_table_2(run):
         if not lo <= peak <= hi:
             fails.append(name)
     print(f"Lobovsky H300 pressures, dp {case.physics.dp}: " + "; ".join(out))
+    print("impulse over the 40 ms after each sensor's onset (not tested; SOURCE.md, session 14): "
+          + "; ".join(impulses(r.probes, name) for name in BANDS))
     pl = plt()
     fig, axs = pl.subplots(4, 1, figsize=(8, 9), sharex=True)
     for ax, (name, (lo, hi)) in zip(axs, BANDS.items()):
@@ -196,10 +218,14 @@ def test_water_levels_against_fig16(run):
         rms = min(np.sqrt(np.mean((np.interp(Tr[(Tr >= o) & (Tr <= 5.5)] - o + on, T, h)
                                    - v[(Tr >= o) & (Tr <= 5.5)]) ** 2)) for (c, v), o in zip(series.items(), on_ref.values()))
         bore = onset(T[T > 5.5], h[T > 5.5], 0.45) if T[-1] > 5.5 else float("nan")
+        late = T > 5.5  # the same, but held for 0.1 in T (a jet passing over the gauge is not the bore; not tested)
+        held = [T[late][i] for i in range(late.sum()) if np.all(h[late][(T[late] >= T[late][i])
+                                                                       & (T[late] <= T[late][i] + 0.1)] > 0.45)]
         bore_ref = {c: onset(Tr[Tr > 5.5], v[Tr > 5.5], 0.45) for c, v in series.items()}
         d_bore = min((bore - b for b in bore_ref.values()), key=abs)
         rows.append(f"{name} onset {on:.2f} (experiment {'/'.join(f'{o:.2f}' for o in on_ref.values())}), "
-                    f"layer RMS {rms:.3f}, bore {bore:.2f} (experiment {'/'.join(f'{b:.2f}' for b in bore_ref.values())})")
+                    f"layer RMS {rms:.3f}, bore {bore:.2f} (experiment {'/'.join(f'{b:.2f}' for b in bore_ref.values())}; "
+                    f"held 0.1: {held[0] if held else float('nan'):.2f})")
         if not abs(d_on) <= ONSET_TOL:
             fails.append(f"{name} onset off by {d_on:+.2f}")
         if not rms <= LAYER_RMS_TOL:

@@ -6,6 +6,9 @@
 //               [- damping v_a: dynamic relaxation, used only to settle a fluid at rest]
 //   dr_a/dt   = v_a + eps sum_b (m / rhobar_ab) v_ba W_ab                (XSPH)
 //   du_a/dt   = P_a sum_b m v_ab . grad_a W_ab                           (eq. 17 hook)
+//               or, with dudt_heat (U_corr kind "dissipation", docs/theory/ucorr.md), the
+//               artificial viscosity's heating 1/2 sum_b m Pi_ab v_ab . grad_a W_ab
+//               (+ sum_w m Pi_aw v_a . grad_a W_aw over dummies: the wall takes no share)
 // and, for the time step (docs/theory/time_step.md), the squared local frequencies
 //   wall spring  k_a = sum_walls k_LJ(r)
 //   acoustic     w_a^2 = cs^2 |D_a|^2 / rho_a^2,  D_a = sum_b m grad_a W_ab
@@ -59,11 +62,11 @@ struct StaticFeatures {
 // Everything summed over the neighbours b of a; one pair's share has the same form.
 // Vector sums keep 3 components in 2D as well (the third stays 0).
 struct PairSums {
-  Real cont = Real(0), diff = Real(0), xs_S = Real(0), divr = Real(0);
+  Real cont = Real(0), diff = Real(0), xs_S = Real(0), divr = Real(0), heat = Real(0);
   Real acc[3] = {}, xs[3] = {}, D[3] = {}, gradc[3] = {};
   Real curl[3] = {};
   RIADA_HD PairSums& operator+=(const PairSums& o) {
-    cont += o.cont, diff += o.diff, xs_S += o.xs_S, divr += o.divr;
+    cont += o.cont, diff += o.diff, xs_S += o.xs_S, divr += o.divr, heat += o.heat;
     for (int d = 0; d < 3; ++d) {
       acc[d] += o.acc[d], xs[d] += o.xs[d], D[d] += o.D[d], gradc[d] += o.gradc[d], curl[d] += o.curl[d];
     }
@@ -98,6 +101,8 @@ struct FluidRates {
   physics::ArtificialPressureMonaghan2000 tensile;
   physics::ShiftingLind2012 shifting;  // used when out.gradc
   bool use_delta;
+  // out.dudt holds the viscous heating instead of eq. 17's compression work (an extra)
+  bool dudt_heat = false;
   // Wall-crossing check (optional): behind[a] = 1 when the nearest wall particle's
   // normal says a is on the solid side.
   std::uint8_t* behind;
@@ -105,7 +110,7 @@ struct FluidRates {
   // The features this functor's settings ask for.
   RIADA_HD Features features() const {
     return Features{fluid.alpha != nullptr, out.vort != nullptr,
-                    use_delta || tensile.eps > Real(0) || out.gradc != nullptr};
+                    use_delta || tensile.eps > Real(0) || out.gradc != nullptr || (dudt_heat && out.dudt != nullptr)};
   }
 
   // State of particle a that every one of its pairs reads.
@@ -173,6 +178,7 @@ struct FluidRates {
     }
     if (feat.extras) {
       if (use_delta) t.diff = delta.term<Dim>(A.rho, rho_b, rab, r2 * F, r2, mass / rho_b);
+      if (dudt_heat) t.heat = Real(0.5) * pi * t.cont;  // a's half of the pair's Pi work
       if (out.gradc) {
         const Real V_b = mass / rho_b;
         const Real sw = shifting.weight(V_b, w) * F;
@@ -189,8 +195,8 @@ struct FluidRates {
   // stay fluid-only, as in Adami et al. 2012. delta-SPH takes the dummies in: rho_w
   // continues the fluid's hydrostatic density into the wall, and without them the
   // diffusion of a truncated support drains the density next to a floor (-7 % on a
-  // still-water floor, docs/theory/walls.md). Adds to cont, diff, acc and D.
-  RIADA_HD void dummy_pair(const Self& A, Index b, Real& cont, Real& diff, Real* acc, Real* D) const {
+  // still-water floor, docs/theory/walls.md). Adds to cont, diff, heat, acc and D.
+  RIADA_HD void dummy_pair(const Self& A, Index b, Real& cont, Real& diff, Real& heat, Real* acc, Real* D) const {
     Vec<Dim> rab;
     for (int d = 0; d < Dim; ++d) rab[d] = A.r[d] - dummy.pos[static_cast<std::size_t>(d) * dummy.n + b];
     const Real r2 = norm2(rab);
@@ -202,6 +208,7 @@ struct FluidRates {
     const Real fp = physics::momentum_pair(mF, A.P, physics::p_over_rho2(dummy_p[b], rho_b), Real(0), pi);
     cont += mF * vr;
     if (use_delta) diff += delta.term<Dim>(A.rho, rho_b, rab, r2 * F, r2, mass / rho_b);
+    if (dudt_heat) heat += pi * mF * vr;  // the whole pair's Pi work: the static wall takes none
     for (int d = 0; d < Dim; ++d) acc[d] += fp * rab[d], D[d] += mF * rab[d];
   }
 
@@ -225,7 +232,7 @@ struct FluidRates {
       neighbors::for_each_neighbor_run(grid, dummy_cell_start, c, [&](Index b0, Index b1) {
         for (Index b = b0; b < b1; ++b) {
           Vec<Dim> rab = A.r - dummy.r(b);
-          if (norm2(rab) < supp2) dummy_pair(A, b, s.cont, s.diff, s.acc, s.D);
+          if (norm2(rab) < supp2) dummy_pair(A, b, s.cont, s.diff, s.heat, s.acc, s.D);
         }
       });
     finish(A, c, s);
@@ -260,7 +267,7 @@ struct FluidRates {
     particles::store<Dim>(out.dvdt, out.n, a, acc);
     particles::store<Dim>(out.drdt, out.n, a, A.v + xs * xsph.scale(s.xs_S));
     out.drho[a] = s.cont + s.diff;
-    if (out.dudt) out.dudt[a] = A.P * s.cont;
+    if (out.dudt) out.dudt[a] = dudt_heat ? s.heat : A.P * s.cont;
     if (out.vort) out.vort[a] = sqrt(s.curl[0] * s.curl[0] + s.curl[1] * s.curl[1] + s.curl[2] * s.curl[2]);
     if (out.gradc) {
       Vec<Dim> gradc;

@@ -5,6 +5,9 @@
 //   paper  (eq. 18):  |v_a'| = |v_a| + C_ucorr sqrt(du_a/dt dt / rho_a)   (paper's units)
 //   energy (riada):   |v_a'|^2 = |v_a|^2 + 2 C_E du_a/dt dt               (C_E dimensionless:
 //                     the fraction of the compression work handed back)
+//   dissipation (riada): the energy form with du_a/dt the artificial viscosity's heating
+//                     1/2 sum_b m Pi_ab v_ab . grad_a W_ab (interactions/fluid_rates.hpp):
+//                     C_D is the fraction of what the viscosity took out that is handed back
 // Nothing happens where |v_a| < v_floor (no direction to add along).
 #pragma once
 
@@ -12,7 +15,7 @@
 
 namespace riada::physics {
 
-#define RIADA_CORRECTION_KINDS(X) X(none) X(paper) X(energy)
+#define RIADA_CORRECTION_KINDS(X) X(none) X(paper) X(energy) X(dissipation)
 #define RIADA_CORRECTION_VALUE(name) name,
 enum class CorrectionKind : int { RIADA_CORRECTION_KINDS(RIADA_CORRECTION_VALUE) };
 #undef RIADA_CORRECTION_VALUE

@@ -44,17 +44,18 @@ constexpr int kHits = 256;   // hits evaluated per vector loop
 
 template <class R>
 void add_dummy_hits(const R& f0, const typename R::Self& A, const Index* hit, int nh, interactions::PairSums& s) {
-  Real cont = 0, diff = 0, a0 = 0, a1 = 0, a2 = 0, D0 = 0, D1 = 0, D2 = 0;
+  Real cont = 0, diff = 0, heat = 0, a0 = 0, a1 = 0, a2 = 0, D0 = 0, D1 = 0, D2 = 0;
   const R f = f0;  // local copies, as in add_hits
   const typename R::Self Al = A;
-#pragma omp simd reduction(+ : cont, diff, a0, a1, a2, D0, D1, D2)
+#pragma omp simd reduction(+ : cont, diff, heat, a0, a1, a2, D0, D1, D2)
   for (int k = 0; k < nh; ++k) {
-    Real c = 0, df = 0, acc[3] = {}, D[3] = {};
-    f.dummy_pair(Al, hit[k], c, df, acc, D);
-    cont += c, diff += df, a0 += acc[0], a1 += acc[1], a2 += acc[2], D0 += D[0], D1 += D[1], D2 += D[2];
+    Real c = 0, df = 0, ht = 0, acc[3] = {}, D[3] = {};
+    f.dummy_pair(Al, hit[k], c, df, ht, acc, D);
+    cont += c, diff += df, heat += ht, a0 += acc[0], a1 += acc[1], a2 += acc[2], D0 += D[0], D1 += D[1], D2 += D[2];
   }
   s.cont += cont;
   s.diff += diff;
+  s.heat += heat;
   s.acc[0] += a0, s.acc[1] += a1, s.acc[2] += a2;
   s.D[0] += D0, s.D[1] += D1, s.D[2] += D2;
 }
@@ -62,7 +63,7 @@ void add_dummy_hits(const R& f0, const typename R::Self& A, const Index* hit, in
 template <class Feat, class R>
 void add_hits(const R& f0, const typename R::Self& A, const Index* hit, int nh, const Feat& feat,
               interactions::PairSums& s) {
-  Real cont = 0, diff = 0, xs_S = 0, divr = 0;
+  Real cont = 0, diff = 0, xs_S = 0, divr = 0, heat = 0;
   Real a0 = 0, a1 = 0, a2 = 0, x0 = 0, x1 = 0, x2 = 0, D0 = 0, D1 = 0, D2 = 0;
   Real g0 = 0, g1 = 0, g2 = 0, c0 = 0, c1 = 0, c2 = 0;
   // Local copies: the vector loop keeps its lane sums in memory, and reads through
@@ -70,10 +71,11 @@ void add_hits(const R& f0, const typename R::Self& A, const Index* hit, int nh, 
   const R f = f0;
   const typename R::Self Al = A;
   const typename R::Cols C = f.cols();
-#pragma omp simd reduction(+ : cont, diff, xs_S, divr, a0, a1, a2, x0, x1, x2, D0, D1, D2, g0, g1, g2, c0, c1, c2)
+#pragma omp simd reduction(+ : cont, diff, xs_S, divr, heat, a0, a1, a2, x0, x1, x2, D0, D1, D2, g0, g1, g2, c0, c1, c2)
   for (int k = 0; k < nh; ++k) {
     const interactions::PairSums t = f.pair(Al, C, static_cast<int>(hit[k]), feat);
     cont += t.cont, diff += t.diff, xs_S += t.xs_S, divr += t.divr;
+    if (feat.extras) heat += t.heat;  // compiled out of the loops without extras
     a0 += t.acc[0], a1 += t.acc[1], a2 += t.acc[2];
     x0 += t.xs[0], x1 += t.xs[1], x2 += t.xs[2];
     D0 += t.D[0], D1 += t.D[1], D2 += t.D[2];
@@ -81,7 +83,7 @@ void add_hits(const R& f0, const typename R::Self& A, const Index* hit, int nh, 
     c0 += t.curl[0], c1 += t.curl[1], c2 += t.curl[2];
   }
   interactions::PairSums p;
-  p.cont = cont, p.diff = diff, p.xs_S = xs_S, p.divr = divr;
+  p.cont = cont, p.diff = diff, p.xs_S = xs_S, p.divr = divr, p.heat = heat;
   p.acc[0] = a0, p.acc[1] = a1, p.acc[2] = a2;
   p.xs[0] = x0, p.xs[1] = x1, p.xs[2] = x2;
   p.D[0] = D0, p.D[1] = D1, p.D[2] = D2;
