@@ -62,12 +62,17 @@ def test_bad_param_fails_before_any_run(tmp_path):
     assert calls == []
 
 
+def cli_calibrate(tmp_path, *options):
+    """`riada calibrate` on the tiny 2D case: dp = 0.04, 1 s, the front hits the
+    downstream wall once, so target 1 needs no correction."""
+    return subprocess.run([sys.executable, "-m", "riada.cli", "calibrate", str(CASE), "--target-impacts", "1",
+                           "--out", str(tmp_path / "cal"), "--threads", "1", *options, "--set", "physics.dp=0.04",
+                           "--set", "run.t_end=1.0", "--set", "physics.correction.kind=energy"],
+                          capture_output=True, text=True)
+
+
 def test_cli_calibrates_a_tiny_2d_case(tmp_path):
-    # 2D, dp = 0.04, 1 s: the front hits the downstream wall once, target 1 needs no correction
-    r = subprocess.run([sys.executable, "-m", "riada.cli", "calibrate", str(CASE), "--target-impacts", "1",
-                        "--out", str(tmp_path / "cal"), "--threads", "1", "--set", "physics.dp=0.04",
-                        "--set", "run.t_end=1.0", "--set", "physics.correction.kind=energy"],
-                       capture_output=True, text=True)
+    r = cli_calibrate(tmp_path)
     assert r.returncode == 0, r.stdout + r.stderr
     assert "calibrated" in r.stdout and "= 0 " in r.stdout
     assert (tmp_path / "cal" / "results.csv").exists()
@@ -107,10 +112,7 @@ def test_batch_1_is_the_serial_search(tmp_path):
 @pytest.mark.slow
 def test_cli_calibrates_in_rounds_on_a_local_dask_cluster(tmp_path):
     # as above, with rounds of 2 trials on 2 Dask workers: the first round is (0, start)
-    r = subprocess.run([sys.executable, "-m", "riada.cli", "calibrate", str(CASE), "--target-impacts", "1",
-                        "--out", str(tmp_path / "cal"), "--threads", "1", "--workers", "2", "--set", "physics.dp=0.04",
-                        "--set", "run.t_end=1.0", "--set", "physics.correction.kind=energy"],
-                       capture_output=True, text=True)
+    r = cli_calibrate(tmp_path, "--workers", "2")
     assert r.returncode == 0, r.stdout + r.stderr
     assert "rounds of 2 trials" in r.stdout and "calibrated" in r.stdout and "= 0 " in r.stdout
     rows = (tmp_path / "cal" / "results.csv").read_text().splitlines()
@@ -190,10 +192,7 @@ def test_ensemble_options_are_checked(tmp_path):
 @pytest.mark.slow
 def test_cli_calibrates_a_tiny_2d_case_by_ensemble(tmp_path):
     # as test_cli_calibrates_a_tiny_2d_case with 2 members: each in its own perturbed run folder
-    r = subprocess.run([sys.executable, "-m", "riada.cli", "calibrate", str(CASE), "--target-impacts", "1",
-                        "--out", str(tmp_path / "cal"), "--threads", "1", "--ensemble", "2", "--set", "physics.dp=0.04",
-                        "--set", "run.t_end=1.0", "--set", "physics.correction.kind=energy"],
-                       capture_output=True, text=True)
+    r = cli_calibrate(tmp_path, "--ensemble", "2")
     assert r.returncode == 0, r.stdout + r.stderr
     assert "calibrated" in r.stdout and "members 1 1" in r.stdout and "spread: at 0: 1 1 (100 % reach 1)" in r.stdout
     import json
