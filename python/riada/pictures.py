@@ -8,8 +8,8 @@ default, pressure, density, or vorticity for alpha_vor runs) is binned on a grid
 pixels dp/2 wide and averaged over 3 x 3 pixels (no holes where particles sit off the
 grid; the edge blurs by 3/4 dp), empty pixels transparent, and drawn as one image, so a
 panel of 10^6 particles costs what one of 10^3 does. Walls (walls.vtu, dummies.vtu) are
-drawn in grey the same way; the axes are equal, with a colour bar and the time in
-each panel."""
+drawn in grey the same way, in 3D without the side walls facing the viewer; the axes are
+equal, with a colour bar and the time in each panel."""
 
 from __future__ import annotations
 
@@ -87,11 +87,21 @@ class RunPictures:
         self._snaps: dict[int, dict] = {}
 
     def _walls(self) -> np.ndarray:
+        """The wall and dummy particles a side view shows. In 3D that leaves out the walls
+        facing the viewer (the tank's side faces, and the dummies behind them), which would
+        cover the whole picture: only what lies strictly between them is drawn (floor, end
+        walls, lid, obstacles)."""
         from .io import read_particles
 
         parts = [read_particles(p)["position"] for p in (self.run.path / "walls.vtu", self.run.path / "dummies.vtu")
                  if p.exists()]
-        return np.concatenate(parts) if parts else np.zeros((0, 3))
+        if not parts:
+            return np.zeros((0, 3))
+        pts = np.concatenate(parts)
+        if self.dim == 3 and len(parts[0]):
+            ylo, yhi = parts[0][:, 1].min(), parts[0][:, 1].max()  # the side faces (walls.vtu: on the faces)
+            pts = pts[(pts[:, 1] > ylo + 0.25 * self.dp) & (pts[:, 1] < yhi - 0.25 * self.dp)]
+        return pts
 
     def extent(self) -> tuple[float, float, float, float]:
         """The drawing's box: walls and the first snapshot, padded by 2 dp."""
@@ -139,7 +149,7 @@ class RunPictures:
         ax.set_aspect("equal")
         ax.set_xlim(ext[0], ext[1])
         ax.set_ylim(ext[2], ext[3])
-        ax.text(0.02, 0.93, f"t = {self.run.times[k]:.3f} s", transform=ax.transAxes, fontsize=8, va="top")
+        ax.set_title(f"t = {self.run.times[k]:.3f} s", loc="left", fontsize=8, pad=2)  # over the panel, not on a wall
         if front is not None:
             ax.axvline(front, color="r", lw=1.0, ls="--")
         return im

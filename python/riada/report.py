@@ -89,7 +89,7 @@ def write_report(run_dirs: list[str | Path], out: str | Path, times: list[float]
     def save(fig, name, caption):
         if fig.get_layout_engine() is None:
             fig.tight_layout()
-        fig.savefig(out / name, dpi=110)
+        fig.savefig(out / name, dpi=110, bbox_inches="tight", pad_inches=0.1)  # no label cut at the edge
         plt.close(fig)
         figs.append((name, caption))
 
@@ -242,14 +242,15 @@ def snapshot_strip(r, times, field, view, plt):
     vmin, vmax = pics.limits(frames)
     x0, x1, z0, z1 = pics.extent()
     width = 11.0
-    panel_h = max(1.2, width * (z1 - z0) / (x1 - x0))
+    # the axes get about width - 2.2 in (labels, colour bar); equal axes set their height
+    panel_h = max(1.2, (width - 2.2) * (z1 - z0) / (x1 - x0) + 0.35)
     fig, axs = plt.subplots(len(frames), 1, figsize=(width, panel_h * len(frames) + 0.6), squeeze=False,
                             constrained_layout=True)
     for ax, k in zip(axs[:, 0], frames):
         im = pics.draw(ax, k, vmin, vmax, front=lobovsky_front(r.case, r.times[k]))
         ax.set_ylabel("z (m)")
     axs[-1, 0].set_xlabel("x (m)")
-    fig.colorbar(im, ax=axs[:, 0].tolist(), label=FIELDS[field], shrink=0.9)
+    fig.colorbar(im, ax=axs[:, 0].tolist(), label=FIELDS[field], shrink=min(0.9, 3.0 / len(frames)), aspect=25)
     fig.suptitle(f"{_label(r)}: {view} side view", fontsize=9)
     return fig
 
