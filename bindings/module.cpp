@@ -470,8 +470,7 @@ NB_MODULE(RIADA_MODULE, m) {
     riada::physics::CorrectionKind k = riada::physics::CorrectionKind::none;
     if (kind == "paper") k = riada::physics::CorrectionKind::paper;
     else if (kind == "energy") k = riada::physics::CorrectionKind::energy;
-    else if (kind == "dissipation") k = riada::physics::CorrectionKind::dissipation;
-    else if (kind != "none") throw std::invalid_argument("kind: none, paper, energy or dissipation");
+    else if (kind != "none") throw std::invalid_argument("kind: none, paper or energy (dissipation is not per particle)");
     return double(riada::physics::ThermoCorrection{k, Real(coef), Real(1e-6)}.factor(Real(speed), Real(dudt), Real(dt), Real(rho)));
   }, "kind"_a, "coef"_a, "speed"_a, "dudt"_a, "dt"_a, "rho"_a);
   t.def("lj_stiffness", [](double r, double D, double r0, int p1, int p2) {

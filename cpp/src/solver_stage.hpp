@@ -162,6 +162,28 @@ void Solver<Dim, Kernel, B>::apply_correction(double dt) {
   const double m = clk_.mass;
   Real* vel = fl_.vel.data();
   const Real *rho = fl_.rho.data(), *dudt = fl_.dudt.data();
+  if (p_.correction_kind == CorrectionKind::dissipation) {
+    // the fraction C_D of the heat the viscosity made this step, Delta E = C_D dt sum m q_a,
+    // handed to the whole flow: every velocity scaled by s = sqrt(1 + Delta E / E_kin), so
+    // the motion that carries the energy (the sloshing) gets it, not the particles that
+    // dissipate it (handed back there, it feeds the noise that dissipates it: ucorr.md)
+    const double heat = m * B::reduce(
+        fl_.n_active, 0.0, RIADA_LAMBDA(std::int64_t i) { return double(dudt[i]); },
+        RIADA_LAMBDA(double x, double y) { return x + y; });
+    const double ek = 0.5 * m * B::reduce(
+        fl_.n_active, 0.0,
+        RIADA_LAMBDA(std::int64_t i) { return double(norm2(particles::load<Dim>(vel, n, static_cast<Index>(i)))); },
+        RIADA_LAMBDA(double x, double y) { return x + y; });
+    const double dE = p_.correction_coef * dt * heat;
+    if (!(dE > 0.0) || !(ek > 0.0)) return;
+    const Real f = Real(std::sqrt(1.0 + dE / ek));
+    B::parallel_for(fl_.n_active, RIADA_LAMBDA(std::int64_t i) {
+      Vec<Dim> v = particles::load<Dim>(vel, n, static_cast<Index>(i));
+      particles::store<Dim>(vel, n, static_cast<Index>(i), v * f);
+    });
+    clk_.delta_e += dE;
+    return;
+  }
   clk_.delta_e += B::reduce(
       fl_.n_active, 0.0,
       RIADA_LAMBDA(std::int64_t i) {

@@ -76,8 +76,8 @@ class CorrectionParams(Model):
     kind: Literal["none", "paper", "energy", "dissipation"] = Field(
         "none", description="U_corr: 'paper' = eq. 18, dv = coef sqrt(du/dt dt / rho) along v (paper units); "
         "'energy' = |v'|^2 = |v|^2 + 2 coef du/dt dt (coef = fraction of the compression work returned); "
-        "'dissipation' = the same with du/dt the artificial viscosity's heating (coef = fraction of the energy "
-        "the viscosity took out that is returned; docs/theory/ucorr.md); 'none' = off")
+        "'dissipation' = the fraction coef of the heat the artificial viscosity made in the step handed back to "
+        "the whole flow, every velocity scaled by one factor (docs/theory/ucorr.md); 'none' = off")
     coef: float = Field(0.0, ge=0, description="U_corr coefficient: C_ucorr (paper), C_E (energy) or C_D "
                         "(dissipation)")
     v_floor: float = Field(1e-6, ge=0, description="U_corr: below this speed (m/s) a particle has no direction "

@@ -83,7 +83,7 @@ def test_alpha_vor_changes_the_flow_and_reports_vorticity():
     assert not np.array_equal(a.get_state()["position"], b.get_state()["position"])
 
 
-@pytest.mark.parametrize("kind,coef", [("paper", 20.0), ("energy", 0.5), ("dissipation", 0.5)])
+@pytest.mark.parametrize("kind,coef", [("paper", 20.0), ("energy", 0.5)])
 def test_injected_energy_is_exactly_the_kinetic_energy_added(kind, coef):
     a, b = dam_break_2d(), dam_break_2d()
     a.advance(0.3)
@@ -105,6 +105,27 @@ def test_injected_energy_is_exactly_the_kinetic_energy_added(kind, coef):
     cos = np.sum(va[moved] * vb[moved], axis=1) / (sa[moved] * sb[moved])
     assert np.all(cos > 1 - 1e-5)  # ... along its own velocity
     assert va0.shape == va.shape
+
+
+def test_dissipation_kind_scales_every_velocity_by_one_factor():
+    """kind "dissipation" hands Delta E = C_D dt sum m q to the whole flow: from the same
+    state, the corrected step's velocities are the uncorrected step's times one factor,
+    and the kinetic energy it adds is Delta E."""
+    a, b = dam_break_2d(), dam_break_2d()
+    a.advance(0.3)
+    b.advance(0.3)
+    a.update_params(correction={"kind": "dissipation", "coef": 0.5})
+    a.step(1)
+    b.step(1)
+    assert a.diagnostics.dt == b.diagnostics.dt
+    dE = a.diagnostics.e_injected
+    assert dE > 0
+    assert a.diagnostics.e_kin - b.diagnostics.e_kin == pytest.approx(dE, rel=2e-3)
+    va, vb = a.get_state()["velocity"].astype(float), b.get_state()["velocity"].astype(float)
+    moving = np.linalg.norm(vb, axis=1) > 1e-3
+    ratio = np.linalg.norm(va[moving], axis=1) / np.linalg.norm(vb[moving], axis=1)
+    assert ratio.mean() > 1 + 1e-7 and np.ptp(ratio) < 1e-5
+    np.testing.assert_allclose(va, vb * ratio.mean(), rtol=1e-5, atol=1e-7)
 
 
 @pytest.mark.parametrize("walls", ["lennard_jones", "dummy_adami2012"])

@@ -5,9 +5,11 @@
 //   paper  (eq. 18):  |v_a'| = |v_a| + C_ucorr sqrt(du_a/dt dt / rho_a)   (paper's units)
 //   energy (riada):   |v_a'|^2 = |v_a|^2 + 2 C_E du_a/dt dt               (C_E dimensionless:
 //                     the fraction of the compression work handed back)
-//   dissipation (riada): the energy form with du_a/dt the artificial viscosity's heating
-//                     1/2 sum_b m Pi_ab v_ab . grad_a W_ab (interactions/fluid_rates.hpp):
-//                     C_D is the fraction of what the viscosity took out that is handed back
+//   dissipation (riada): Delta E = C_D dt sum_a m q_a, q_a the artificial viscosity's heating
+//                     1/2 sum_b m Pi_ab v_ab . grad_a W_ab (interactions/fluid_rates.hpp), handed
+//                     to the whole flow by scaling every velocity (Solver::apply_correction):
+//                     C_D is the fraction of what the viscosity took out that is handed back.
+//                     Not per particle: factor() leaves it alone.
 // Nothing happens where |v_a| < v_floor (no direction to add along).
 #pragma once
 
@@ -27,7 +29,9 @@ struct ThermoCorrection {
 
   // The factor v_a' = factor * v_a (1 where nothing is added).
   RIADA_HD Real factor(Real speed, Real dudt, Real dt, Real rho) const {
-    if (kind == CorrectionKind::none || !(dudt > Real(0)) || !(speed > v_floor)) return Real(1);
+    if (kind == CorrectionKind::none || kind == CorrectionKind::dissipation || !(dudt > Real(0)) ||
+        !(speed > v_floor))
+      return Real(1);
     Real s = speed;
     if (kind == CorrectionKind::paper)
       s = speed + coef * sqrt(dudt * dt / rho);
