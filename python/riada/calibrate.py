@@ -80,7 +80,8 @@ def ensemble_trial(value: float, members: list[Trial], need: float | None = None
     counts = [m.impacts for m in members]
     med = statistics.median_low([math.inf if c is None else c for c in counts])
     bad = sum(m.status != "finished" for m in members)
-    status = "finished" if not bad else f"{bad} of {len(members)} not finished ({', '.join(sorted({m.status for m in members if m.status != 'finished'}))})"
+    others = ", ".join(sorted({m.status for m in members if m.status != "finished"}))
+    status = f"{bad} of {len(members)} not finished ({others})" if bad else "finished"
     return Trial(value, None if med == math.inf else int(med), status, run_dir, sum(m.wall_s for m in members),
                  statistics.median(m.e_injected for m in members), counts, need)
 

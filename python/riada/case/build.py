@@ -65,9 +65,15 @@ def _box_as_built(s: SolidBox, tanks: list[tuple[Tank, Tank]]) -> SolidBox:
     return s.model_copy(update={"lo": lo.tolist(), "hi": hi.tolist()})
 
 
+def _axis(d: int, dim: int) -> str:
+    """The name of axis d: x, y, z in 3D; x, z in 2D (the x-z plane)."""
+    return ("xz" if dim == 2 else "xyz")[d]
+
+
 def _moved(given, built) -> str:
     """What building changed in a tank or box: '' or a note naming each face moved."""
-    moves = [f"{side} {'xyz'[d]} {g:g} -> {b:g} m" for side, gv, bv in (("lo", given.lo, built.lo), ("hi", given.hi, built.hi))
+    moves = [f"{side} {_axis(d, len(gv))} {g:g} -> {b:g} m"
+             for side, gv, bv in (("lo", given.lo, built.lo), ("hi", given.hi, built.hi))
              for d, (g, b) in enumerate(zip(gv, bv)) if abs(g - b) > 1e-9 * (1 + abs(g))]
     return "faces moved: " + ", ".join(moves) if moves else ""
 
@@ -334,7 +340,7 @@ def _solid_box_dummies(s: SolidBox, dp: float, layers: int, where: str) -> tuple
     thin = np.flatnonzero(spacing < 0.5 * dp)
     if len(thin):
         d = int(thin[0])
-        raise CaseError(f"{where}: the box is {hi[d] - lo[d]:g} m thick along {'xyz'[d]}, under dp/2 = {0.5 * dp:g} m: "
+        raise CaseError(f"{where}: the box is {hi[d] - lo[d]:g} m thick along {_axis(d, len(lo))}, under dp/2 = {0.5 * dp:g} m: "
                         "dummy walls cannot stand for it at this dp; make it thicker, use a smaller dp, or "
                         "physics.boundary = 'lennard_jones'")
     k = np.meshgrid(*[np.arange(m + 1) for m in n], indexing="ij")
