@@ -69,7 +69,10 @@ def _paths(d, prefix=()):
             yield from _paths(v, prefix + (i,))
 
 
-def main(examples: int, gib: float) -> None:
+def main(examples: int, gib: float, fixed: bool = False) -> None:
+    """`fixed`: the same examples every time (hypothesis' derandomize), so that the
+    suite's gate does not fail on whichever new input one CI run happens to draw; the
+    long run (`-m fuzz`) draws new ones each time."""
     lim = int(gib * 2**30)
     resource.setrlimit(resource.RLIMIT_AS, (lim, lim))
 
@@ -128,7 +131,7 @@ def main(examples: int, gib: float) -> None:
                 f"a refusal that names no key: {msg!r}"
             assert len(msg) < 4000, f"a refusal too long to read ({len(msg)} characters)"
 
-    @settings(max_examples=examples, deadline=None, database=None, derandomize=False,
+    @settings(max_examples=examples, deadline=None, database=None, derandomize=fixed,
               suppress_health_check=list(HealthCheck))
     @given(st.lists(op, min_size=1, max_size=4))
     def fuzz(ops):
@@ -213,4 +216,4 @@ def _del(d, key):
 
 
 if __name__ == "__main__":
-    main(int(sys.argv[1]), float(sys.argv[2]) if len(sys.argv) > 2 else 3.0)
+    main(int(sys.argv[1]), float(sys.argv[2]) if len(sys.argv) > 2 else 3.0, "--fixed" in sys.argv[3:])

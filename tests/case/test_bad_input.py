@@ -34,6 +34,14 @@ def test_non_finite_physics_values_are_refused(value):
     assert "physics.correction.coef" in refused(D2, f"physics.correction.coef={value}")
 
 
+@pytest.mark.parametrize("cs_min", ["2.2250738585e-313", "1e-160"])
+def test_a_sound_speed_too_small_for_a_hydrostatic_start_names_cs_min(cs_min):
+    # found by the fuzzer: a denormal cs_min makes B = rho0 cs_min^2 / gamma zero, and the
+    # hydrostatic densities infinite (the engine then refused them naming no key)
+    msg = refused(D2, f"physics.cs_min={cs_min}", "fluid.0.density=hydrostatic")
+    assert "physics.cs_min" in msg and "fluid[0].density" in msg
+
+
 def test_true_is_not_a_number_but_is_an_on_off_switch():
     assert "beta: expected a number, got true" in refused(D2, "physics.beta=true")
     assert "expected a number" in refused(D2, "fluid.0.lo=[0.0, true]")

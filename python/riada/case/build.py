@@ -197,7 +197,12 @@ def _build(case: Case) -> Particles:
         vel = np.zeros_like(pts) if f.velocity is None else np.tile(np.asarray(f.velocity, float), (len(pts), 1))
         if f.density == "hydrostatic":
             surface = pts[:, -1].max() + 0.5 * dp  # the top layer stands for the cube up to z + dp/2
-            rho = hydrostatic_density(pts, surface, p.rho0, p.cs_min, g, p.gamma)
+            with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
+                rho = hydrostatic_density(pts, surface, p.rho0, p.cs_min, g, p.gamma)
+            if not np.all(np.isfinite(rho)):  # B = rho0 cs_min^2 / gamma underflows or overflows
+                raise CaseError(f"{where}.density = 'hydrostatic': the initial densities are not finite with "
+                                f"physics.cs_min = {p.cs_min!r} m/s (rho0 {p.rho0:g}, gamma {p.gamma:g}): the "
+                                "sound speed is out of range for this depth; give a cs_min of a few sqrt(g H)")
         else:
             rho = np.full(len(pts), p.rho0)
         fpos.append(pts)
