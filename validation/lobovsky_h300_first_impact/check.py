@@ -47,8 +47,8 @@ def history_in_band(Ta, P2, ref, a, b):
     return f"T {a}-{b}: {100 * inside.mean():.0f} % in, RMS {rms:.3f}"
 
 
-def impulses(probes, name, window=0.04):
-    """The impulse per area (Pa s) at a sensor over `window` s after its onset (first
+def impulses(probes, names, window=0.04) -> str:
+    """The impulse per area (Pa s) at each sensor over `window` s after its onset (first
     P* > 0.1), unfiltered, riada's against the experiment's event 5 (20 kHz): what a
     structure slower than the pulse feels, whatever the pulse's shape."""
     ev = shared_data("lobovsky2014_H300_pressure_event5.csv")
@@ -62,9 +62,9 @@ def impulses(probes, name, window=0.04):
     p = probes[probes["t"] < T_FIRST_IMPACT * scale]
     t = p["t"].to_numpy()
     tu = np.arange(0.0, t[-1], 2e-5)
-    mine = one(tu, np.interp(tu, t, p[f"p_{name}"]) / (RHO * G * H))
-    theirs = one(ev["T"].to_numpy() * scale, ev[f"P{name[1:]}"].to_numpy())
-    return f"{name} {mine:.0f} (experiment {theirs:.0f})"
+    Te = ev["T"].to_numpy() * scale
+    return "; ".join(f"{n} {one(tu, np.interp(tu, t, p[f'p_{n}']) / (RHO * G * H)):.0f} "
+                     f"(experiment {one(Te, ev[f'P{n[1:]}'].to_numpy()):.0f})" for n in names)
 
 
 def case_on_built_wall():
@@ -125,7 +125,7 @@ def test_wall_pressures_against_table_2(run):
             fails.append(name)
     print(f"Lobovsky H300 pressures, dp {case.physics.dp}: " + "; ".join(out))
     print("impulse over the 40 ms after each sensor's onset (not tested; SOURCE.md, session 14): "
-          + "; ".join(impulses(r.probes, name) for name in BANDS))
+          + impulses(r.probes, BANDS))
     pl = plt()
     fig, axs = pl.subplots(4, 1, figsize=(8, 9), sharex=True)
     for ax, (name, (lo, hi)) in zip(axs, BANDS.items()):

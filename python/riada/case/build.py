@@ -284,6 +284,8 @@ def _dummies(case: Case, tanks, boxes: dict, notes: list[str]) -> tuple[np.ndarr
     meet (a box standing on a tank's floor) a dummy closer than dp/2 to one of an earlier
     item is left out, with its ghost node. STL walls have no lattice to fill behind them.
     A box whose dummy spacing differs from dp gets a note (`notes`, per [[walls]])."""
+    from scipy.spatial import cKDTree  # here, not at import (start-up time)
+
     p = case.physics
     dp, layers = p.dp, p.resolved_dummy_layers
     tank_of = dict(tanks)
@@ -302,8 +304,6 @@ def _dummies(case: Case, tanks, boxes: dict, notes: list[str]) -> tuple[np.ndarr
             raise CaseError(f"walls[{i}]: physics.boundary = {p.boundary!r} supports tanks and solid boxes, "
                             "not STL walls (use boundary = 'lennard_jones')")
         if pos and len(q):
-            from scipy.spatial import cKDTree
-
             d, _ = cKDTree(np.concatenate(pos)).query(q, distance_upper_bound=0.5 * dp)
             fresh = ~np.isfinite(d)
             q, n, g = q[fresh], n[fresh], g[fresh]
