@@ -73,9 +73,14 @@ foreach(_flavor ${RIADA_FLAVORS})
     target_link_libraries(${_eng} PUBLIC OpenMP::OpenMP_CXX)
   endif()
   if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-    # -fno-math-errno: sqrt vectorizes (nothing reads errno); hidden visibility: the
-    # engine's inline functions are not interposable, so the compiler inlines them
-    target_compile_options(${_eng} PRIVATE -Wall -Wextra -fno-math-errno -fno-semantic-interposition)
+    # -fno-math-errno: sqrt vectorizes (nothing reads errno); -fno-trapping-math: the
+    # pair loop's divisions under a condition (Pi_ab only where v_ab . r_ab < 0) may be
+    # computed in every lane and selected, which is how it vectorizes without AVX-512's
+    # masks (nothing unmasks FP traps; the values are those of IEEE non-stop arithmetic
+    # either way); hidden visibility: the engine's inline functions are not
+    # interposable, so the compiler inlines them
+    target_compile_options(${_eng} PRIVATE -Wall -Wextra -fno-math-errno -fno-trapping-math
+                                           -fno-semantic-interposition)
     set_target_properties(${_eng} PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
     if(_flavor STREQUAL "native")
       target_compile_options(${_eng} PUBLIC -march=native)

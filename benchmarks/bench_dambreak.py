@@ -8,10 +8,12 @@ fluid particle; writes the same as JSON. Numbers, not a pass/fail test.
     python benchmarks/bench_dambreak.py                      # dp 0.02 and 0.01, 1 and 2 threads
     python benchmarks/bench_dambreak.py --dp 0.01 --threads 2 --repeat 5
     python benchmarks/bench_dambreak.py --model basic       # without alpha_vor and U_corr
+    python benchmarks/bench_dambreak.py --model riada       # dummy walls + delta-SPH
 
-The default model is the one the performance issue measures: the riada preset plus
-alpha_vor and U_corr (kind "energy", the H30 dp 0.02 calibrated C_E), so that every
-functor of the paper's model is in the timed loop.
+The default model is the one the performance issue measures: the engine's defaults
+(PhysicsParams: Lennard-Jones walls and the sigma clip, the riada preset of sessions
+1-12) plus alpha_vor and U_corr (kind "energy", the H30 dp 0.02 calibrated C_E), so
+that every functor of the paper's model is in the timed loop.
 """
 
 from __future__ import annotations
@@ -61,6 +63,9 @@ def window(sim, threads: int, t_span: float, pairs: int) -> dict:
 MODELS = {
     "paper": {"viscosity": "alpha_vor", "correction": {"kind": "energy", "coef": 0.298}},
     "basic": {},
+    # the riada preset's walls and filter (python/riada/case/presets.py): dummy walls and
+    # delta-SPH, whose pairs within 2h count as pair interactions
+    "riada": {"boundary": "dummy_adami2012", "density_filter": "delta_sph_fourtakas2019"},
 }
 
 
@@ -96,7 +101,8 @@ def main() -> None:
     ap.add_argument("--t-start", type=float, default=0.1, help="simulated time before measuring (s)")
     ap.add_argument("--t-span", type=float, default=None, help="simulated time measured (s)")
     ap.add_argument("--model", choices=sorted(MODELS), default="paper",
-                    help="paper: alpha_vor + U_corr (default); basic: constant alpha, no correction")
+                    help="paper: alpha_vor + U_corr (default); basic: constant alpha, no correction; "
+                    "riada: the riada preset's dummy walls and delta-SPH, constant alpha")
     ap.add_argument("--out", type=Path, default=Path(__file__).parent / "results" / "dambreak.json")
     args = ap.parse_args()
     rows = []

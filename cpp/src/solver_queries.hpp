@@ -59,6 +59,8 @@ std::int64_t Solver<Dim, Kernel, B>::count_pairs() {
   const Real* pos = fl_.pos.data();
   const Index n = fl_.n;
   const particles::BoundaryView<Dim> wall = bd_.walls();
+  const particles::BoundaryView<Dim> dummy = bd_.dummies();
+  const Index* ds = bd_.dcell_start.empty() ? nullptr : bd_.dcell_start.data();
   return B::reduce(
       fl_.n_active, std::int64_t(0),
       RIADA_LAMBDA(std::int64_t a) {
@@ -72,6 +74,11 @@ std::int64_t Solver<Dim, Kernel, B>::count_pairs() {
         });
         neighbors::for_each_wall_within<typename B::Walk>(g, ws, wall, ra, c, r02,
                                                           [&](Index, const Vec<Dim>&, Real) { ++cnt; });
+        if (dummy.n > 0)  // dummy walls: their pairs within 2h, as the gather makes them
+          neighbors::for_each_neighbor_run(g, ds, c, [&](Index b0, Index b1) {
+            for (Index b = b0; b < b1; ++b)
+              if (norm2(ra - dummy.r(b)) < supp2) ++cnt;
+          });
         return cnt;
       },
       RIADA_LAMBDA(std::int64_t x, std::int64_t y) { return x + y; });

@@ -394,7 +394,7 @@ class Simulation:
         return np.array(self._solver.dummy_pressure(), dtype=float)
 
     def count_pairs(self) -> int:
-        """Fluid-fluid pairs within 2h plus fluid-wall pairs within r0 (benchmarks)."""
+        """Fluid-fluid pairs within 2h, fluid-wall pairs within r0 and fluid-dummy pairs within 2h (benchmarks)."""
         return self._solver.count_pairs()
 
     @property

@@ -24,6 +24,9 @@ CASES = {
     "dummy_walls+fourtakas+dissipation": {"boundary": "dummy_adami2012", "density_filter": "delta_sph_fourtakas2019",
                                           "correction": {"kind": "dissipation", "coef": 0.5}},
     "alpha_vor+dissipation": {"viscosity": "alpha_vor", "correction": {"kind": "dissipation", "coef": 0.5}},
+    # delta-SPH together with an extra: the loop compiled with both flags
+    "dummy_walls+fourtakas+tensile": {"boundary": "dummy_adami2012", "density_filter": "delta_sph_fourtakas2019",
+                                      "tensile_eps": 0.2},
 }
 
 
@@ -56,9 +59,8 @@ def rates(sim, direct):
     s._set_direct_gather(direct)
     before = s._gather_passes
     s.evaluate_rates()
-    # the walk asked for is the one that ran (the two can agree bit for bit where the
-    # compiler leaves the vector loop scalar, e.g. 2D with extras on AVX2, so the
-    # sums themselves cannot tell them apart)
+    # the walk asked for is the one that ran (the two could agree bit for bit where a
+    # compiler left the vector loop scalar, so the sums themselves cannot tell them apart)
     ran = [after - b for after, b in zip(s._gather_passes, before)]
     assert ran[0 if direct else 1] >= 1 and ran[1 if direct else 0] == 0, ran
     out = {k: np.array(getattr(s, k)(), dtype=np.float64) for k in ("drdt", "dvdt", "drho")}

@@ -2,8 +2,15 @@
 (issue 18, "numbers unchanged"): each is a case file with overrides, run to t_end
 on the public API. `python tests/regression/reference_runs.py --write` stores their
 end states for the build target of the installed engine (riada._core.target), in
-tests/data/reference_states/<target>/; run it on a build of the commit the
-restructuring starts from, never on the restructured code."""
+tests/data/reference_states/<target>/; run it on a build of the commit a
+restructuring starts from, never on the restructured code.
+
+The states are re-stored only when the order of the floating-point sums changes on
+purpose, with the reason in build.json ("stored") and the old-to-new differences in
+docs/theory/performance.md:
+  * 7757fd3 (issue 18): the engine before the backend seam;
+  * session 15 (issue 20): the pair loop vectorized on AVX2 and SSE2, whose lanes sum
+    in another order than the scalar loop the compiler had left there before."""
 
 from __future__ import annotations
 
@@ -67,6 +74,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--write", action="store_true", help="store the end states for this build target")
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--why", default=None, help="with --write: why the states are stored (kept in build.json)")
     ap.add_argument("--target", default=None,
                     help="store under this target instead of riada._core.target: for an old commit built with "
                     "CXXFLAGS=-march=<target>, whose build could not name it (e.g. x86-64-v3, the avx2 flavour)")
@@ -80,7 +88,8 @@ def main() -> None:
             np.savez_compressed(p, **s)
             (p.parent / "build.json").write_text(json.dumps(
                 {"target": args.target or riada._core.target, "simd": riada._core.simd,
-                 "compiler": riada._core.compiler, "real": riada._core.real_dtype}, indent=1) + "\n")
+                 "compiler": riada._core.compiler, "real": riada._core.real_dtype,
+                 **({"stored": args.why} if args.why else {})}, indent=1) + "\n")
 
 
 if __name__ == "__main__":

@@ -1,11 +1,13 @@
-"""Numbers unchanged: the reference runs (reference_runs.py) end where the engine of
-the commit before the backend restructuring (7757fd3) ended, bit for bit, on the build
-target (and compiler) that stored them: `znver3` (-march=native on AMD EPYC, AVX2),
-`x86-64-v3` (the avx2 flavour; 7757fd3 built with CXXFLAGS=-march=x86-64-v3, and equal
-to znver3's bit for bit) and `default` (the generic flavour, baseline x86-64; CI's
-second suite). Another target rounds its vector sums differently (run.json
-build.target), so there the comparison is skipped with the reason shown; store that
-target's states from a build of 7757fd3 (reference_runs.py --write [--target]) to cover it."""
+"""Numbers unchanged: the reference runs (reference_runs.py) end where the engine that
+stored them ended, bit for bit, on the build target (and compiler) that stored them:
+`znver3` (-march=native on AMD EPYC, AVX2), `x86-64-v3` (the avx2 flavour, equal to
+znver3's bit for bit) and `default` (the generic flavour, baseline x86-64; CI's second
+suite). They were stored from 7757fd3 (the engine before the backend seam) and again in
+session 15, when the pair loop began to vectorize on AVX2 and SSE2 (build.json
+"stored"; the differences are in docs/theory/performance.md). Another target rounds
+its vector sums differently (run.json build.target), so there the comparison is
+skipped with the reason shown; store that target's states (reference_runs.py --write
+[--target]) from the commit that stored the others to cover it."""
 
 import json
 

@@ -46,17 +46,22 @@
 namespace riada::interactions {
 
 // Which optional pair terms are on. `extras` gates the rarely used options
-// (delta-SPH, artificial pressure, shifting), each then checked at run time.
+// (artificial pressure, shifting, the viscous heating of U_corr "dissipation"): all
+// three are computed when any is on, and `finish` reads only those asked for.
+// delta-SPH (the riada preset's filter) has a flag of its own. No pair term is under
+// a run-time flag: GCC 12 does not vectorize a loop with a condition on a
+// loop-invariant flag (docs/theory/performance.md).
 struct Features {
   bool alpha;   // per-particle alpha (alpha_vor)
   bool vort;    // vorticity wanted
-  bool extras;  // delta-SPH, tensile or shifting may be on
+  bool delta;   // delta-SPH diffusion
+  bool extras;  // tensile, shifting or the viscous heating may be on
 };
 
 // The same, fixed at compile time (the CPU path instantiates one loop per set).
-template <bool Alpha, bool Vort, bool Extras>
+template <bool Alpha, bool Vort, bool Delta, bool Extras>
 struct StaticFeatures {
-  static constexpr bool alpha = Alpha, vort = Vort, extras = Extras;
+  static constexpr bool alpha = Alpha, vort = Vort, delta = Delta, extras = Extras;
 };
 
 // Everything summed over the neighbours b of a; one pair's share has the same form.
@@ -109,8 +114,8 @@ struct FluidRates {
 
   // The features this functor's settings ask for.
   RIADA_HD Features features() const {
-    return Features{fluid.alpha != nullptr, out.vort != nullptr,
-                    use_delta || tensile.eps > Real(0) || out.gradc != nullptr || (dudt_heat && out.dudt != nullptr)};
+    return Features{fluid.alpha != nullptr, out.vort != nullptr, use_delta,
+                    tensile.eps > Real(0) || out.gradc != nullptr || (dudt_heat && out.dudt != nullptr)};
   }
 
   // State of particle a that every one of its pairs reads.
@@ -160,7 +165,7 @@ struct FluidRates {
     const Real pi = visc.pi_ab(vr, r2, alpha_ab, cs, rhobar);
     const Real P_b = C.P[b];
     Real R = Real(0);
-    if (feat.extras && tensile.eps > Real(0)) R = tensile.term(A.P, P_b, w);
+    if (feat.extras) R = tensile.term(A.P, P_b, w);  // exactly 0 when off (eps = 0)
     const Real mF = mass * F;
     const Real fp = physics::momentum_pair(mF, A.P, P_b, R, pi);
     const Real xw = xsph.weight(mass, rhobar, w);  // eps m W / rhobar
@@ -176,15 +181,15 @@ struct FluidRates {
       curl.add(mass / rho_b, vab, rab * F);
       for (int d = 0; d < 3; ++d) t.curl[d] = curl.c[d];
     }
+    if (feat.delta) t.diff = delta.term<Dim>(A.rho, rho_b, rab, r2 * F, r2, mass / rho_b);
+    // The extras are computed whenever one of them is on, and read only where asked
+    // for (finish): no condition on a run-time flag inside the vector loop.
     if (feat.extras) {
-      if (use_delta) t.diff = delta.term<Dim>(A.rho, rho_b, rab, r2 * F, r2, mass / rho_b);
-      if (dudt_heat) t.heat = Real(0.5) * pi * t.cont;  // a's half of the pair's Pi work
-      if (out.gradc) {
-        const Real V_b = mass / rho_b;
-        const Real sw = shifting.weight(V_b, w) * F;
-        for (int d = 0; d < Dim; ++d) t.gradc[d] = sw * rab[d];
-        t.divr = -V_b * F * r2;
-      }
+      t.heat = Real(0.5) * pi * t.cont;  // a's half of the pair's Pi work (dudt_heat)
+      const Real V_b = mass / rho_b;     // shifting (out.gradc)
+      const Real sw = shifting.weight(V_b, w) * F;
+      for (int d = 0; d < Dim; ++d) t.gradc[d] = sw * rab[d];
+      t.divr = -V_b * F * r2;
     }
     return t;
   }
@@ -195,8 +200,12 @@ struct FluidRates {
   // stay fluid-only, as in Adami et al. 2012. delta-SPH takes the dummies in: rho_w
   // continues the fluid's hydrostatic density into the wall, and without them the
   // diffusion of a truncated support drains the density next to a floor (-7 % on a
-  // still-water floor, docs/theory/walls.md). Adds to cont, diff, heat, acc and D.
-  RIADA_HD void dummy_pair(const Self& A, Index b, Real& cont, Real& diff, Real& heat, Real* acc, Real* D) const {
+  // still-water floor, docs/theory/walls.md). Its share of cont, diff, heat, acc and D
+  // (returned by value, as `pair`'s: arrays written through pointers in the vector
+  // loop would not vectorize).
+  template <class Feat>
+  RIADA_HD PairSums dummy_pair(const Self& A, Index b, const Feat& feat) const {
+    PairSums t;
     Vec<Dim> rab;
     for (int d = 0; d < Dim; ++d) rab[d] = A.r[d] - dummy.pos[static_cast<std::size_t>(d) * dummy.n + b];
     const Real r2 = norm2(rab);
@@ -206,10 +215,11 @@ struct FluidRates {
     const Real vr = dot(A.v, rab);
     const Real pi = visc.pi_ab(vr, r2, A.alpha, cs, Real(0.5) * (A.rho + rho_b));
     const Real fp = physics::momentum_pair(mF, A.P, physics::p_over_rho2(dummy_p[b], rho_b), Real(0), pi);
-    cont += mF * vr;
-    if (use_delta) diff += delta.term<Dim>(A.rho, rho_b, rab, r2 * F, r2, mass / rho_b);
-    if (dudt_heat) heat += pi * mF * vr;  // the whole pair's Pi work: the static wall takes none
-    for (int d = 0; d < Dim; ++d) acc[d] += fp * rab[d], D[d] += mF * rab[d];
+    t.cont = mF * vr;
+    if (feat.delta) t.diff = delta.term<Dim>(A.rho, rho_b, rab, r2 * F, r2, mass / rho_b);
+    if (feat.extras) t.heat = pi * mF * vr;  // the whole pair's Pi work: the static wall takes none
+    for (int d = 0; d < Dim; ++d) t.acc[d] = fp * rab[d], t.D[d] = mF * rab[d];
+    return t;
   }
 
   // Direct walk (device code, and the reference for the CPU vector walk of
@@ -232,7 +242,7 @@ struct FluidRates {
       neighbors::for_each_neighbor_run(grid, dummy_cell_start, c, [&](Index b0, Index b1) {
         for (Index b = b0; b < b1; ++b) {
           Vec<Dim> rab = A.r - dummy.r(b);
-          if (norm2(rab) < supp2) dummy_pair(A, b, s.cont, s.diff, s.heat, s.acc, s.D);
+          if (norm2(rab) < supp2) s += dummy_pair(A, b, feat);
         }
       });
     finish(A, c, s);

@@ -42,16 +42,18 @@ struct FilteredWalk {
 constexpr int kChunk = 64;   // candidates filtered per vector loop
 constexpr int kHits = 256;   // hits evaluated per vector loop
 
-template <class R>
-void add_dummy_hits(const R& f0, const typename R::Self& A, const Index* hit, int nh, interactions::PairSums& s) {
+template <class Feat, class R>
+void add_dummy_hits(const R& f0, const typename R::Self& A, const Index* hit, int nh, const Feat& feat,
+                    interactions::PairSums& s) {
   Real cont = 0, diff = 0, heat = 0, a0 = 0, a1 = 0, a2 = 0, D0 = 0, D1 = 0, D2 = 0;
   const R f = f0;  // local copies, as in add_hits
   const typename R::Self Al = A;
 #pragma omp simd reduction(+ : cont, diff, heat, a0, a1, a2, D0, D1, D2)
   for (int k = 0; k < nh; ++k) {
-    Real c = 0, df = 0, ht = 0, acc[3] = {}, D[3] = {};
-    f.dummy_pair(Al, hit[k], c, df, ht, acc, D);
-    cont += c, diff += df, heat += ht, a0 += acc[0], a1 += acc[1], a2 += acc[2], D0 += D[0], D1 += D[1], D2 += D[2];
+    const interactions::PairSums t = f.dummy_pair(Al, hit[k], feat);
+    cont += t.cont, a0 += t.acc[0], a1 += t.acc[1], a2 += t.acc[2], D0 += t.D[0], D1 += t.D[1], D2 += t.D[2];
+    if (feat.delta) diff += t.diff;
+    if (feat.extras) heat += t.heat;
   }
   s.cont += cont;
   s.diff += diff;
@@ -123,13 +125,13 @@ void vector_gather(const R& f, Index a) {
       for (Index s0 = b0; s0 < b1; s0 += kChunk) {
         const int len = static_cast<int>(b1 - s0 < Index(kChunk) ? b1 - s0 : Index(kChunk));
         if (nh + len > kHits) {
-          add_dummy_hits(f, A, hit, nh, s);
+          add_dummy_hits(f, A, hit, nh, feat, s);
           nh = 0;
         }
         nh = filter_hits<Dim>(f.dummy.pos, f.dummy.n, s0, len, A.r.c, supp2, ~Index(0), hit, nh);
       }
     });
-    add_dummy_hits(f, A, hit, nh, s);
+    add_dummy_hits(f, A, hit, nh, feat, s);
   }
   f.finish(A, c, s);
 }
@@ -143,18 +145,20 @@ void run_gather(const R& f, Index n, GatherWalk walk) {
     return;
   }
   const interactions::Features ft = f.features();
-  auto go = [&]<bool A, bool V, bool X>() {
+  auto go = [&]<bool A, bool V, bool D, bool X>() {
     Exec::parallel_for_dynamic(n, [&](std::int64_t a) {
-      vector_gather<interactions::StaticFeatures<A, V, X>>(f, static_cast<Index>(a));
+      vector_gather<interactions::StaticFeatures<A, V, D, X>>(f, static_cast<Index>(a));
     });
   };
-  if (ft.extras) {
-    if (ft.alpha) ft.vort ? go.template operator()<true, true, true>() : go.template operator()<true, false, true>();
-    else ft.vort ? go.template operator()<false, true, true>() : go.template operator()<false, false, true>();
-  } else {
-    if (ft.alpha) ft.vort ? go.template operator()<true, true, false>() : go.template operator()<true, false, false>();
-    else ft.vort ? go.template operator()<false, true, false>() : go.template operator()<false, false, false>();
-  }
+  // one loop per set of flags: 16 instantiations per solver variant
+  auto go_x = [&]<bool A, bool V, bool D>() {
+    ft.extras ? go.template operator()<A, V, D, true>() : go.template operator()<A, V, D, false>();
+  };
+  auto go_d = [&]<bool A, bool V>() {
+    ft.delta ? go_x.template operator()<A, V, true>() : go_x.template operator()<A, V, false>();
+  };
+  if (ft.alpha) ft.vort ? go_d.template operator()<true, true>() : go_d.template operator()<true, false>();
+  else ft.vort ? go_d.template operator()<false, true>() : go_d.template operator()<false, false>();
 }
 
 }  // namespace riada::backend::cpu
