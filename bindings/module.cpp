@@ -84,6 +84,7 @@ nb::dict diagnostics_dict(const riada::Diagnostics& d) {
   r["vort_mean"] = d.vort_mean;
   r["vort_max"] = d.vort_max;
   r["e_injected"] = d.e_injected;
+  r["e_withheld"] = d.e_withheld;
   r["wall_load"] = std::vector<double>(d.wall_load, d.wall_load + 6);
   r["status"] = static_cast<int>(d.status);
   r["message"] = d.message;
@@ -188,6 +189,10 @@ void bind_solver(nb::module_& m, const char* name) {
       })
       .def_prop_ro("injected_energy", &S::injected_energy)
       .def("set_injected_energy", &S::set_injected_energy, "e"_a)
+      .def_prop_ro("energy_bound", &S::energy_bound)
+      .def("set_energy_bound", &S::set_energy_bound, "e"_a)
+      .def_prop_ro("withheld_energy", &S::withheld_energy)
+      .def("set_withheld_energy", &S::set_withheld_energy, "e"_a)
       .def(
           "set_probes",
           [](S& s, InReal2 pts, double interval, double S_min, std::vector<int> kinds, std::vector<double> radius,

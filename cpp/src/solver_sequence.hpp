@@ -145,7 +145,11 @@ Status Solver<Dim, Kernel, B>::step_once(double dt_cap) {
   // u^n, sorted; cs from u^n (scan_state at the end of the previous step)
   sort_fluid();
   if (probes_.due(clk_.t)) probes_.record(clk_.t, probes_.values(context()));  // just sorted
-  const double delta_e_before = clk_.delta_e;
+  if (p_.correction_kind == CorrectionKind::dissipation && p_.correction_bounded && std::isnan(clk_.e_bound)) {
+    const solver::Sums e = mechanical_energy();  // E0: the first corrected step's start
+    clk_.e_bound = e.a + e.b;
+  }
+  const solver::Clock before = clk_;
   fl_.save_base();
   double dt = 0.0;
   for (int stage = 0; stage < integrators::kTvdRk3Stages; ++stage) {
@@ -162,7 +166,7 @@ Status Solver<Dim, Kernel, B>::step_once(double dt_cap) {
   const double cs_before = clk_.cs;
   scan_state();
   if (nonfinite_ == 0 && p_.cs_keep_pressure && clk_.cs != cs_before) keep_pressure(cs_before);
-  if (nonfinite_ > 0) return restore_last_good(dt, delta_e_before);
+  if (nonfinite_ > 0) return restore_last_good(dt, before);
   clk_.t += dt;
   clk_.dt = dt;
   ++clk_.steps;
@@ -170,7 +174,7 @@ Status Solver<Dim, Kernel, B>::step_once(double dt_cap) {
 }
 
 template <int Dim, class Kernel, backend::Backend B>
-Status Solver<Dim, Kernel, B>::restore_last_good(double dt, double delta_e_before) {
+Status Solver<Dim, Kernel, B>::restore_last_good(double dt, const solver::Clock& before) {
   // keep the last good state: u^n is still in the base buffers
   // where: the bad particle of lowest id, at its last good position (u^n, same order)
   const Index n = fl_.n;
@@ -195,7 +199,8 @@ Status Solver<Dim, Kernel, B>::restore_last_good(double dt, double delta_e_befor
   }
   diag_.message = s.str();
   fl_.restore_base();
-  clk_.delta_e = delta_e_before;
+  clk_.delta_e = before.delta_e;
+  clk_.e_withheld = before.e_withheld;
   scan_state();
   return Status::non_finite;
 }

@@ -170,12 +170,15 @@ void Solver<Dim, Kernel, B>::apply_correction(double dt) {
     const double heat = m * B::reduce(
         fl_.n_active, 0.0, RIADA_LAMBDA(std::int64_t i) { return double(dudt[i]); },
         RIADA_LAMBDA(double x, double y) { return x + y; });
-    const double ek = 0.5 * m * B::reduce(
-        fl_.n_active, 0.0,
-        RIADA_LAMBDA(std::int64_t i) { return double(norm2(particles::load<Dim>(vel, n, static_cast<Index>(i)))); },
-        RIADA_LAMBDA(double x, double y) { return x + y; });
-    const double dE = p_.correction_coef * dt * heat;
+    const solver::Sums e = mechanical_energy();
+    const double ek = e.a;
+    double dE = p_.correction_coef * dt * heat;
     if (!(dE > 0.0) || !(ek > 0.0)) return;
+    if (p_.correction_bounded) {  // never above E0: a closed tank gives the fluid no energy
+      const double room = physics::energy_room(e.a + e.b, clk_.e_bound);
+      if (dE > room) clk_.e_withheld += dE - room, dE = room;
+      if (!(dE > 0.0)) return;
+    }
     const Real f = Real(std::sqrt(1.0 + dE / ek));
     B::parallel_for(fl_.n_active, RIADA_LAMBDA(std::int64_t i) {
       Vec<Dim> v = particles::load<Dim>(vel, n, static_cast<Index>(i));
@@ -196,6 +199,11 @@ void Solver<Dim, Kernel, B>::apply_correction(double dt) {
         return 0.5 * m * (double(norm2(v)) - double(v2));
       },
       RIADA_LAMBDA(double x, double y) { return x + y; });
+}
+
+template <int Dim, class Kernel, backend::Backend B>
+solver::Sums Solver<Dim, Kernel, B>::mechanical_energy() {
+  return solver::mechanical_energy(fl_, clk_.mass, p_.gravity);
 }
 
 template <int Dim, class Kernel, backend::Backend B>

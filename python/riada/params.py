@@ -82,6 +82,11 @@ class CorrectionParams(Model):
                         "(dissipation)")
     v_floor: float = Field(1e-6, ge=0, description="U_corr: below this speed (m/s) a particle has no direction "
                            "to add kinetic energy along, and is left as it is")
+    bounded: bool = Field(
+        True, description="U_corr 'dissipation': never hand back more than keeps E_kin + E_pot of the fluid at or "
+        "below E0, its value when the first corrected step began (a closed tank gives the fluid no energy; the "
+        "energy kept back is the time series' e_withheld). Off = unbounded, as in session 14-15's runs. The "
+        "other kinds are never bounded")
 
 
 class PhysicsParams(Model):

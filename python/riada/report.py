@@ -99,9 +99,11 @@ def write_report(run_dirs: list[str | Path], out: str | Path, times: list[float]
         ts = r.timeseries
         ax[0].plot(ts["t"], ts["e_total"], label=_label(r), lw=1)
         if "e_injected" in ts:
-            ax[1].plot(ts["t"], ts["e_injected"], lw=1)
+            line, = ax[1].plot(ts["t"], ts["e_injected"], lw=1)
+            if "e_withheld" in ts and ts["e_withheld"].max() > 0:  # what the bound E <= E0 kept back
+                ax[1].plot(ts["t"], ts["e_withheld"], lw=1, ls="--", color=line.get_color())
     ax[0].set(xlabel="t (s)", ylabel="E_kin + E_pot (J)", title="total energy of the fluid (paper Fig. 9)")
-    ax[1].set(xlabel="t (s)", ylabel="Delta E (J)", title="energy injected by U_corr (paper Fig. 10)")
+    ax[1].set(xlabel="t (s)", ylabel="Delta E (J)", title="energy injected by U_corr (paper Fig. 10; dashed: kept back by the bound)")
     ax[0].legend(fontsize=7)
     save(fig, "energy.png", "Total energy E(t) and the injected energy Delta E(t).")
 

@@ -42,6 +42,7 @@ class Diagnostics:
     vort_mean: float = 0.0   # vorticity of the last RK stage, alpha_vor only (1/s)
     vort_max: float = 0.0
     e_injected: float = 0.0  # kinetic energy added by U_corr since t = 0 (J)
+    e_withheld: float = 0.0  # U_corr dissipation, bounded: energy the bound E <= E0 kept back (J)
     # fluid force on the walls facing +x, -x, +y, -y(, +z, -z) (N), pushing outwards:
     # [0] the upstream end wall (x low), [1] the downstream one, [2*dim-2] the floor
     wall_load: tuple = (0.0,) * 6
@@ -241,6 +242,9 @@ class Simulation:
         self._solver.set_field("vel", np.zeros((self.dim, self.n_fluid), dtype=_REAL))
         self._solver.set_time(0.0)
         self._solver.set_steps(0)
+        self._solver.set_injected_energy(0.0)  # the clock starts now: so do U_corr's books
+        self._solver.set_withheld_energy(0.0)
+        self._solver.set_energy_bound(float("nan"))  # E0 is the settled state's
         self._solver.sync()
         self._diag = self._read_diagnostics()
         return self._diag
@@ -305,6 +309,7 @@ class Simulation:
         return {"t": s.time, "steps": s.steps, "position": np.array(s.pos()[:, order].T),
                 "velocity": np.array(s.vel()[:, order].T), "density": np.array(s.rho()[order]),
                 "crossed_ever": np.array(s.crossed_ever()), "e_injected": s.injected_energy,
+                "e_withheld": s.withheld_energy, "e_bound": s.energy_bound,
                 **({"vorticity": np.array(s.vorticity()[order])} if s.vorticity() is not None else {})}
 
     def set_state(self, state: dict) -> Diagnostics:
@@ -327,6 +332,9 @@ class Simulation:
         if "vorticity" in state and s.vorticity() is not None:  # alpha_vor's lagged state
             put("vorticity", np.asarray(state["vorticity"])[ids])
         s.set_injected_energy(float(state.get("e_injected", 0.0)))
+        s.set_withheld_energy(float(state.get("e_withheld", 0.0)))
+        # a checkpoint without E0 (an older riada's): the bound is taken from this state
+        s.set_energy_bound(float(state.get("e_bound", float("nan"))))
         s.set_time(float(state["t"]))
         s.set_steps(int(state["steps"]))
         s.sync()

@@ -114,7 +114,7 @@ def test_dissipation_kind_scales_every_velocity_by_one_factor():
     a, b = dam_break_2d(), dam_break_2d()
     a.advance(0.3)
     b.advance(0.3)
-    a.update_params(correction={"kind": "dissipation", "coef": 0.5})
+    a.update_params(correction={"kind": "dissipation", "coef": 0.5, "bounded": False})
     a.step(1)
     b.step(1)
     assert a.diagnostics.dt == b.diagnostics.dt
@@ -126,6 +126,61 @@ def test_dissipation_kind_scales_every_velocity_by_one_factor():
     ratio = np.linalg.norm(va[moving], axis=1) / np.linalg.norm(vb[moving], axis=1)
     assert ratio.mean() > 1 + 1e-7 and np.ptp(ratio) < 1e-5
     np.testing.assert_allclose(va, vb * ratio.mean(), rtol=1e-5, atol=1e-7)
+
+
+def _step_by_step(sim, t_end):
+    """E_kin + E_pot, Delta E and the energy kept back after every step to t_end."""
+    rows = []
+    while sim.time < t_end:
+        sim.step(1)
+        d = sim.diagnostics
+        rows.append((d.e_total, d.e_injected, d.e_withheld))
+    return np.array(rows).T
+
+
+def test_dissipation_bound_keeps_the_energy_at_most_e0():
+    """Bounded (the default), kind "dissipation" hands nothing back that would lift
+    E_kin + E_pot above E0, the fluid's energy when the first corrected step began: every
+    step that hands energy back ends at or below E0. (Between corrections the flow itself
+    can rise above E0, from the elastic energy of the compressed fluid: up to 1.04 E0 here,
+    and then it gets nothing.) C_D = 5 hands back far too much, and the bound keeps the
+    excess back. Unbounded, the same run climbs to 1.11 E0 by t = 0.4 s."""
+    corr = {"kind": "dissipation", "coef": 5.0}
+    a = dam_break_2d(correction=corr)
+    e0 = a.diagnostics.e_total
+    e, injected, withheld = _step_by_step(a, 0.4)
+    assert a._solver.energy_bound == pytest.approx(e0, rel=1e-12)
+    gave = np.diff(injected, prepend=0.0) > 0
+    assert gave.sum() > 10 and withheld[-1] > injected[-1] > 0
+    assert np.all(e[gave] <= e0 * (1 + 1e-6))
+    b = dam_break_2d(correction={**corr, "bounded": False})
+    e_b, _, withheld_b = _step_by_step(b, 0.4)
+    assert withheld_b[-1] == 0.0 and np.isnan(b._solver.energy_bound)
+    assert e_b.max() > 1.05 * e0
+
+
+def test_dissipation_bound_survives_a_restart_bit_for_bit():
+    """E0 and the energy kept back travel in get_state: a run continued from a state of
+    t = 0.2 s is the uninterrupted run bit for bit. A state without E0 (an older checkpoint)
+    takes it from itself."""
+    corr = {"kind": "dissipation", "coef": 5.0}
+    a = dam_break_2d(correction=corr)
+    a.advance(0.2)
+    e_02 = a.diagnostics.e_total
+    state = a.get_state()
+    assert state["e_withheld"] > 0 and np.isfinite(state["e_bound"])
+    a.advance(0.3)
+    b = dam_break_2d(correction=corr)
+    b.set_state(state)
+    b.advance(0.3)
+    fa, fb = a.get_state(), b.get_state()
+    for k in ("position", "velocity", "density"):
+        np.testing.assert_array_equal(fa[k], fb[k])
+    assert (fa["e_injected"], fa["e_withheld"], fa["e_bound"]) == (fb["e_injected"], fb["e_withheld"], fb["e_bound"])
+    c = dam_break_2d(correction=corr)
+    c.set_state({k: v for k, v in state.items() if k != "e_bound"})  # an older checkpoint: no E0
+    c.advance(0.3)
+    assert c.get_state()["e_bound"] == pytest.approx(e_02, rel=1e-12)
 
 
 @pytest.mark.parametrize("walls", ["lennard_jones", "dummy_adami2012"])

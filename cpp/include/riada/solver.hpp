@@ -71,6 +71,12 @@ class Solver {
   Real* vorticity() { return ++version_, fl_.or_null(fl_.vort); }  // alpha_vor state (lagged one stage)
   double injected_energy() const { return clk_.delta_e; }
   void set_injected_energy(double e) { clk_.delta_e = e, ++version_; }
+  // U_corr dissipation, bounded (ucorr.md): E0, the cap on E_kin + E_pot (NaN: taken from the
+  // state when the next step begins), and the energy the cap has kept back; both in checkpoints
+  double energy_bound() const { return clk_.e_bound; }
+  void set_energy_bound(double e) { clk_.e_bound = e, ++version_; }
+  double withheld_energy() const { return clk_.e_withheld; }
+  void set_withheld_energy(double e) { clk_.e_withheld = e, ++version_; }
   // Pressure probes (solver/probes.hpp): k points (Dim blocks of k); kinds[j] = 0 (or
   // kinds empty): the SPH interpolation, 1: a wall patch of radius[j] whose particles
   // each stand for wall_spacing[j]^(Dim-1) of wall; normals (Dim blocks of k, may be
@@ -122,6 +128,7 @@ class Solver {
   void compute_stage_fields();  // p/rho^2, dummy p_w and, with alpha_vor, alpha from the lagged vorticity
   void gather_rates(bool wall_check, bool shift = false, bool vort = false);
   void apply_correction(double dt);
+  solver::Sums mechanical_energy();  // {E_kin, E_pot} of the fluid now (J)
   void ensure_buffers();
   physics::AlphaVorLopez2010 alpha_vor() const;
   double wall_reach() const;
@@ -132,7 +139,7 @@ class Solver {
   void density_filter();
   void keep_pressure(double cs_before);  // cs changed: densities remapped at constant p
   void scan_state();                     // max |v|, non-finite count, cs for the next step
-  Status restore_last_good(double dt, double delta_e_before);
+  Status restore_last_good(double dt, const solver::Clock& before);
   Status step_once(double dt_cap);
 
  private:

@@ -9,7 +9,9 @@
 //                     1/2 sum_b m Pi_ab v_ab . grad_a W_ab (interactions/fluid_rates.hpp), handed
 //                     to the whole flow by scaling every velocity (Solver::apply_correction):
 //                     C_D is the fraction of what the viscosity took out that is handed back.
-//                     Not per particle: factor() leaves it alone.
+//                     Not per particle: factor() leaves it alone. Bounded (correction.bounded):
+//                     Delta E <= E0 - (E_kin + E_pot), E0 the fluid's energy when the first
+//                     corrected step began (energy_room).
 // Nothing happens where |v_a| < v_floor (no direction to add along).
 #pragma once
 
@@ -40,5 +42,13 @@ struct ThermoCorrection {
     return s / speed;
   }
 };
+
+// What the bounded dissipation kind may still hand back: the fluid in a closed tank with
+// resting walls cannot hold more mechanical energy than it started with (E0 = e_bound).
+// NaN bound (never set): no room.
+RIADA_HD double energy_room(double e_mech, double e_bound) {
+  const double room = e_bound - e_mech;
+  return room > 0.0 ? room : 0.0;
+}
 
 }  // namespace riada::physics

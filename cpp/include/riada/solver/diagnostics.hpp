@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "riada/config.hpp"
 #include "riada/interactions/wall_loads.hpp"
@@ -24,6 +25,10 @@ struct Sums {
 struct Clock {
   double t = 0.0, dt = 0.0, cs = 0.0, max_v = 0.0, mass = 0.0;
   double delta_e = 0.0;  // U_corr: kinetic energy injected since t = 0 (J)
+  // U_corr dissipation, bounded: E0, the fluid's E_kin + E_pot when the first corrected
+  // step began (NaN until then; kept in checkpoints), and the energy the bound kept back
+  double e_bound = std::numeric_limits<double>::quiet_NaN();
+  double e_withheld = 0.0;
   std::int64_t steps = 0;
 };
 
@@ -41,17 +46,14 @@ void check_wall_side(const WallSide& ws, FluidStore<Dim, B>& fl) {
   });
 }
 
-// ctx: solver/context.hpp of the current state with its stage fields (p/rho^2, p_w)
-template <int Dim, class B, class Ctx>
-void measure(Diagnostics& d, const Ctx& ctx, FluidStore<Dim, B>& fl, Index n_boundary, bool dummy_walls,
-             const Clock& clk, const double* gravity) {
-  check_wall_side(ctx.wall_side(), fl);
-  const Real *pos = fl.pos.data(), *vel = fl.vel.data(), *rho = fl.rho.data();
-  const Index n = fl.n, na = fl.n_active;
-  const double m = clk.mass;
+// {E_kin, E_pot} of the active fluid particles (J; E_pot = -m g . x)
+template <int Dim, class B>
+Sums mechanical_energy(FluidStore<Dim, B>& fl, double m, const double* gravity) {
+  const Real *pos = fl.pos.data(), *vel = fl.vel.data();
+  const Index n = fl.n;
   const double g[3] = {gravity[0], gravity[1], gravity[2]};
-  const Sums e = B::reduce(
-      na, Sums{},
+  return B::reduce(
+      fl.n_active, Sums{},
       RIADA_LAMBDA(std::int64_t i) {
         double v2 = 0.0, gr = 0.0;
         for (int k = 0; k < Dim; ++k) {
@@ -61,6 +63,16 @@ void measure(Diagnostics& d, const Ctx& ctx, FluidStore<Dim, B>& fl, Index n_bou
         return Sums{0.5 * m * v2, -m * gr};
       },
       RIADA_LAMBDA(Sums a, Sums b) { return Sums{a.a + b.a, a.b + b.b}; });
+}
+
+// ctx: solver/context.hpp of the current state with its stage fields (p/rho^2, p_w)
+template <int Dim, class B, class Ctx>
+void measure(Diagnostics& d, const Ctx& ctx, FluidStore<Dim, B>& fl, Index n_boundary, bool dummy_walls,
+             const Clock& clk, const double* gravity) {
+  check_wall_side(ctx.wall_side(), fl);
+  const Real* rho = fl.rho.data();
+  const Index n = fl.n, na = fl.n_active;
+  const Sums e = mechanical_energy(fl, clk.mass, gravity);
   const Sums r = B::reduce(
       na, Sums{}, RIADA_LAMBDA(std::int64_t i) { return Sums{double(rho[i]), double(rho[i]) * rho[i]}; },
       RIADA_LAMBDA(Sums a, Sums b) { return Sums{a.a + b.a, a.b + b.b}; });
@@ -83,6 +95,7 @@ void measure(Diagnostics& d, const Ctx& ctx, FluidStore<Dim, B>& fl, Index n_bou
   d.n_crossed_ever = B::reduce(
       n, Index(0), RIADA_LAMBDA(std::int64_t i) { return Index(ever[i]); }, RIADA_LAMBDA(Index x, Index y) { return x + y; });
   d.e_injected = clk.delta_e;
+  d.e_withheld = clk.e_withheld;
   d.vort_mean = d.vort_max = 0.0;
   if (!fl.vort.empty()) {
     const Real* w = fl.vort.data();

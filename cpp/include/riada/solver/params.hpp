@@ -39,6 +39,7 @@ using physics::CorrectionKind;
   X(double, alpha_vor_c_min) X(double, alpha_vor_c_max) X(double, alpha_vor_exponent)                    \
   X(double, alpha_vor_alpha_low) X(double, alpha_vor_slope)                                               \
   X(CorrectionKind, correction_kind) X(double, correction_coef) X(double, correction_v_floor)            \
+  X(bool, correction_bounded)                                                                            \
   X(double, beta) X(double, eta2_factor) X(double, xsph_eps) X(bool, xsph_bounded)                        \
   X(Boundary, boundary) X(double, dummy_p_min)                                                            \
   X(double, lj_D) X(int, lj_p1) X(int, lj_p2) X(double, lj_r0)                                            \
@@ -75,6 +76,7 @@ struct Diagnostics {
   Index n_crossed_ever = 0;   // distinct fluid particles ever found behind a wall
   double vort_mean = 0.0, vort_max = 0.0;  // vorticity of the last stage (alpha_vor only), 1/s
   double e_injected = 0.0;    // kinetic energy added by U_corr since t = 0 (J)
+  double e_withheld = 0.0;    // U_corr (dissipation, bounded): energy the bound E <= E0 kept back since t = 0 (J)
   double wall_load[6] = {};   // fluid force on walls facing +x, -x, +y, -y(, +z, -z) (N), interactions/wall_loads.hpp
   Status status = Status::ok;
   std::string message;        // what went wrong, when status != ok
