@@ -85,6 +85,7 @@ nb::dict diagnostics_dict(const riada::Diagnostics& d) {
   r["vort_max"] = d.vort_max;
   r["e_injected"] = d.e_injected;
   r["e_withheld"] = d.e_withheld;
+  r["e_viscous"] = d.e_viscous;
   r["wall_load"] = std::vector<double>(d.wall_load, d.wall_load + 6);
   r["status"] = static_cast<int>(d.status);
   r["message"] = d.message;
@@ -193,6 +194,8 @@ void bind_solver(nb::module_& m, const char* name) {
       .def("set_energy_bound", &S::set_energy_bound, "e"_a)
       .def_prop_ro("withheld_energy", &S::withheld_energy)
       .def("set_withheld_energy", &S::set_withheld_energy, "e"_a)
+      .def_prop_ro("viscous_heat", &S::viscous_heat)
+      .def("set_viscous_heat", &S::set_viscous_heat, "e"_a)
       .def(
           "set_probes",
           [](S& s, InReal2 pts, double interval, double S_min, std::vector<int> kinds, std::vector<double> radius,

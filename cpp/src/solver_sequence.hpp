@@ -201,6 +201,7 @@ Status Solver<Dim, Kernel, B>::restore_last_good(double dt, const solver::Clock&
   fl_.restore_base();
   clk_.delta_e = before.delta_e;
   clk_.e_withheld = before.e_withheld;
+  clk_.e_viscous = before.e_viscous;
   scan_state();
   return Status::non_finite;
 }

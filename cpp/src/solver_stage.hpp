@@ -172,6 +172,7 @@ void Solver<Dim, Kernel, B>::apply_correction(double dt) {
         RIADA_LAMBDA(double x, double y) { return x + y; });
     const solver::Sums e = mechanical_energy();
     const double ek = e.a;
+    clk_.e_viscous += dt * heat;
     double dE = p_.correction_coef * dt * heat;
     if (!(dE > 0.0) || !(ek > 0.0)) return;
     if (p_.correction_bounded) {  // never above E0: a closed tank gives the fluid no energy

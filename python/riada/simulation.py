@@ -43,6 +43,7 @@ class Diagnostics:
     vort_max: float = 0.0
     e_injected: float = 0.0  # kinetic energy added by U_corr since t = 0 (J)
     e_withheld: float = 0.0  # U_corr dissipation, bounded: energy the bound E <= E0 kept back (J)
+    e_viscous: float = 0.0   # U_corr dissipation (any coef): the artificial viscosity's heat since t = 0 (J)
     # fluid force on the walls facing +x, -x, +y, -y(, +z, -z) (N), pushing outwards:
     # [0] the upstream end wall (x low), [1] the downstream one, [2*dim-2] the floor
     wall_load: tuple = (0.0,) * 6
@@ -244,6 +245,7 @@ class Simulation:
         self._solver.set_steps(0)
         self._solver.set_injected_energy(0.0)  # the clock starts now: so do U_corr's books
         self._solver.set_withheld_energy(0.0)
+        self._solver.set_viscous_heat(0.0)
         self._solver.set_energy_bound(float("nan"))  # E0 is the settled state's
         self._solver.sync()
         self._diag = self._read_diagnostics()
@@ -309,7 +311,7 @@ class Simulation:
         return {"t": s.time, "steps": s.steps, "position": np.array(s.pos()[:, order].T),
                 "velocity": np.array(s.vel()[:, order].T), "density": np.array(s.rho()[order]),
                 "crossed_ever": np.array(s.crossed_ever()), "e_injected": s.injected_energy,
-                "e_withheld": s.withheld_energy, "e_bound": s.energy_bound,
+                "e_withheld": s.withheld_energy, "e_bound": s.energy_bound, "e_viscous": s.viscous_heat,
                 **({"vorticity": np.array(s.vorticity()[order])} if s.vorticity() is not None else {})}
 
     def set_state(self, state: dict) -> Diagnostics:
@@ -333,6 +335,7 @@ class Simulation:
             put("vorticity", np.asarray(state["vorticity"])[ids])
         s.set_injected_energy(float(state.get("e_injected", 0.0)))
         s.set_withheld_energy(float(state.get("e_withheld", 0.0)))
+        s.set_viscous_heat(float(state.get("e_viscous", 0.0)))
         # a checkpoint without E0 (an older riada's): the bound is taken from this state
         s.set_energy_bound(float(state.get("e_bound", float("nan"))))
         s.set_time(float(state["t"]))

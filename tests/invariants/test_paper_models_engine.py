@@ -153,10 +153,16 @@ def test_dissipation_bound_keeps_the_energy_at_most_e0():
     gave = np.diff(injected, prepend=0.0) > 0
     assert gave.sum() > 10 and withheld[-1] > injected[-1] > 0
     assert np.all(e[gave] <= e0 * (1 + 1e-6))
+    d = a.diagnostics  # the books: handed on + kept back = C_D x the viscosity's heat
+    assert d.e_injected + d.e_withheld == pytest.approx(5.0 * d.e_viscous, rel=1e-9)
     b = dam_break_2d(correction={**corr, "bounded": False})
     e_b, _, withheld_b = _step_by_step(b, 0.4)
     assert withheld_b[-1] == 0.0 and np.isnan(b._solver.energy_bound)
     assert e_b.max() > 1.05 * e0
+    assert b.diagnostics.e_injected == pytest.approx(5.0 * b.diagnostics.e_viscous, rel=1e-9)
+    c = dam_break_2d(correction={"kind": "dissipation", "coef": 0.0})  # the heat is measured at C_D = 0 too
+    c.advance(0.4)
+    assert c.diagnostics.e_injected == 0.0 and c.diagnostics.e_viscous > 0.0
 
 
 def test_dissipation_bound_survives_a_restart_bit_for_bit():
@@ -176,7 +182,8 @@ def test_dissipation_bound_survives_a_restart_bit_for_bit():
     fa, fb = a.get_state(), b.get_state()
     for k in ("position", "velocity", "density"):
         np.testing.assert_array_equal(fa[k], fb[k])
-    assert (fa["e_injected"], fa["e_withheld"], fa["e_bound"]) == (fb["e_injected"], fb["e_withheld"], fb["e_bound"])
+    keys = ("e_injected", "e_withheld", "e_bound", "e_viscous")
+    assert [fa[k] for k in keys] == [fb[k] for k in keys]
     c = dam_break_2d(correction=corr)
     c.set_state({k: v for k, v in state.items() if k != "e_bound"})  # an older checkpoint: no E0
     c.advance(0.3)

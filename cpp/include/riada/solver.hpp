@@ -77,6 +77,8 @@ class Solver {
   void set_energy_bound(double e) { clk_.e_bound = e, ++version_; }
   double withheld_energy() const { return clk_.e_withheld; }
   void set_withheld_energy(double e) { clk_.e_withheld = e, ++version_; }
+  double viscous_heat() const { return clk_.e_viscous; }  // dissipation kind: the viscosity's heat since t = 0 (J)
+  void set_viscous_heat(double e) { clk_.e_viscous = e, ++version_; }
   // Pressure probes (solver/probes.hpp): k points (Dim blocks of k); kinds[j] = 0 (or
   // kinds empty): the SPH interpolation, 1: a wall patch of radius[j] whose particles
   // each stand for wall_spacing[j]^(Dim-1) of wall; normals (Dim blocks of k, may be

@@ -29,6 +29,9 @@ struct Clock {
   // step began (NaN until then; kept in checkpoints), and the energy the bound kept back
   double e_bound = std::numeric_limits<double>::quiet_NaN();
   double e_withheld = 0.0;
+  // U_corr dissipation (any coef): the heat the artificial viscosity has made since t = 0,
+  // the sum over steps of dt sum_a m q_a (J): the energy budget's viscous loss (ucorr.md)
+  double e_viscous = 0.0;
   std::int64_t steps = 0;
 };
 
@@ -96,6 +99,7 @@ void measure(Diagnostics& d, const Ctx& ctx, FluidStore<Dim, B>& fl, Index n_bou
       n, Index(0), RIADA_LAMBDA(std::int64_t i) { return Index(ever[i]); }, RIADA_LAMBDA(Index x, Index y) { return x + y; });
   d.e_injected = clk.delta_e;
   d.e_withheld = clk.e_withheld;
+  d.e_viscous = clk.e_viscous;
   d.vort_mean = d.vort_max = 0.0;
   if (!fl.vort.empty()) {
     const Real* w = fl.vort.data();

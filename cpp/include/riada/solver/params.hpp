@@ -77,6 +77,7 @@ struct Diagnostics {
   double vort_mean = 0.0, vort_max = 0.0;  // vorticity of the last stage (alpha_vor only), 1/s
   double e_injected = 0.0;    // kinetic energy added by U_corr since t = 0 (J)
   double e_withheld = 0.0;    // U_corr (dissipation, bounded): energy the bound E <= E0 kept back since t = 0 (J)
+  double e_viscous = 0.0;     // U_corr (dissipation): heat of the artificial viscosity since t = 0 (J)
   double wall_load[6] = {};   // fluid force on walls facing +x, -x, +y, -y(, +z, -z) (N), interactions/wall_loads.hpp
   Status status = Status::ok;
   std::string message;        // what went wrong, when status != ok
