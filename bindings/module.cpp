@@ -73,6 +73,7 @@ nb::dict diagnostics_dict(const riada::Diagnostics& d) {
   r["steps"] = d.steps;
   r["e_kin"] = d.e_kin;
   r["e_pot"] = d.e_pot;
+  r["e_elastic"] = d.e_elastic;
   r["max_v"] = d.max_v;
   r["rho_mean"] = d.rho_mean;
   r["rho_std"] = d.rho_std;

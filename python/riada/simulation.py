@@ -44,6 +44,7 @@ class Diagnostics:
     e_injected: float = 0.0  # kinetic energy added by U_corr since t = 0 (J)
     e_withheld: float = 0.0  # U_corr dissipation, bounded: energy the bound E <= E0 kept back (J)
     e_viscous: float = 0.0   # U_corr dissipation (any coef): the artificial viscosity's heat since t = 0 (J)
+    e_elastic: float = 0.0   # elastic energy the Tait EOS holds at this cs, sum m e(rho) (J)
     # fluid force on the walls facing +x, -x, +y, -y(, +z, -z) (N), pushing outwards:
     # [0] the upstream end wall (x low), [1] the downstream one, [2*dim-2] the floor
     wall_load: tuple = (0.0,) * 6

@@ -172,3 +172,20 @@ def test_xsph_bound_keeps_a_clumped_particles_own_velocity(bounded):
     assert S > 1.3
     expected = 1 - eps if bounded else 1 - eps * S
     assert own == pytest.approx(expected, abs=0.02)
+
+
+def test_elastic_energy_is_the_work_of_compression():
+    """Diagnostics.e_elastic = sum_a m int_rho0^rho_a p / rho^2 drho, the Tait EOS at the
+    state's cs (physics/eos.hpp): against the integral done numerically, per particle."""
+    sim = cloud_sim(2)
+    d = sim.diagnostics
+    rho = sim.fields["density"].astype(float)
+    rho0, gamma = sim.params.rho0, sim.params.gamma
+    B = rho0 * d.cs**2 / gamma
+    s = np.linspace(0.0, 1.0, 4001)[None, :]
+    path = rho0 + (rho[:, None] - rho0) * s  # rho0 -> rho_a
+    integrand = B * ((path / rho0) ** gamma - 1.0) / path**2
+    work = np.trapezoid(integrand, path, axis=1)
+    assert np.all(work >= 0.0)
+    assert d.e_elastic == pytest.approx(sim.mass * work.sum(), rel=1e-6)
+    assert d.e_elastic == pytest.approx(sim.mass * np.sum(0.5 * d.cs**2 * (rho / rho0 - 1) ** 2), rel=0.02)

@@ -21,6 +21,15 @@ struct TaitEOS {
     }
     return B * (pow(x, gamma) - Real(1));
   }
+  // Elastic energy per unit mass of a particle compressed from rho0 to rho (J/kg, >= 0):
+  // e = int_rho0^rho p / rho'^2 drho' = (B / rho0) [((rho/rho0)^(gamma-1) - 1) / (gamma - 1)
+  // + rho0 / rho - 1], about cs^2 x^2 / 2 at rho = rho0 (1 + x). In double: x^2 ~ 1e-6.
+  // The energy budget's third term beside E_kin and E_pot (diagnostics, ucorr.md).
+  RIADA_HD double energy(double rho) const {
+    const double r0 = double(rho0), g = double(gamma), x = rho / r0;
+    const double stored = g == 1.0 ? log(x) : (pow(x, g - 1.0) - 1.0) / (g - 1.0);
+    return double(B) / r0 * (stored + 1.0 / x - 1.0);
+  }
   RIADA_HD Real density(Real p) const { return rho0 * pow(p / B + Real(1), Real(1) / gamma); }
   // The density that keeps this particle's pressure when the stiffness changes from
   // `from` to this EOS (cs changed between steps): (rho'/rho0)^gamma - 1 =

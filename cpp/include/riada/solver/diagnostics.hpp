@@ -79,6 +79,11 @@ void measure(Diagnostics& d, const Ctx& ctx, FluidStore<Dim, B>& fl, Index n_bou
   const Sums r = B::reduce(
       na, Sums{}, RIADA_LAMBDA(std::int64_t i) { return Sums{double(rho[i]), double(rho[i]) * rho[i]}; },
       RIADA_LAMBDA(Sums a, Sums b) { return Sums{a.a + b.a, a.b + b.b}; });
+  const physics::TaitEOS eos = ctx.eos;  // at this step's cs
+  const double m = clk.mass;
+  d.e_elastic = B::reduce(
+      na, 0.0, RIADA_LAMBDA(std::int64_t i) { return m * eos.energy(double(rho[i])); },
+      RIADA_LAMBDA(double a, double b) { return a + b; });
   d.t = clk.t;
   d.dt = clk.dt;
   d.cs = clk.cs;

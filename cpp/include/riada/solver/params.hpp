@@ -68,6 +68,7 @@ struct Diagnostics {
   double t = 0.0, dt = 0.0, cs = 0.0;
   std::int64_t steps = 0;
   double e_kin = 0.0, e_pot = 0.0;
+  double e_elastic = 0.0;     // elastic energy the Tait EOS holds at this cs, sum m e(rho) (J; physics/eos.hpp)
   double max_v = 0.0;
   double rho_mean = 0.0, rho_std = 0.0;
   Index n_fluid = 0, n_boundary = 0;
