@@ -19,6 +19,13 @@ from .geometry import default_domain
 from .params import PhysicsParams
 
 _REAL = np.dtype(_core.real_dtype)
+# U_corr's books, saved with the state (get_state / set_state) and zeroed by settle: the
+# state key, the solver's property and its setter, and the value of a fresh run (E0 NaN:
+# taken from the state when the next corrected step begins; docs/theory/ucorr.md)
+_BOOKS = (("e_injected", "injected_energy", "set_injected_energy", 0.0),
+          ("e_withheld", "withheld_energy", "set_withheld_energy", 0.0),
+          ("e_viscous", "viscous_heat", "set_viscous_heat", 0.0),
+          ("e_bound", "energy_bound", "set_energy_bound", float("nan")))
 
 
 @dataclass(frozen=True)
@@ -244,10 +251,8 @@ class Simulation:
         self._solver.set_field("vel", np.zeros((self.dim, self.n_fluid), dtype=_REAL))
         self._solver.set_time(0.0)
         self._solver.set_steps(0)
-        self._solver.set_injected_energy(0.0)  # the clock starts now: so do U_corr's books
-        self._solver.set_withheld_energy(0.0)
-        self._solver.set_viscous_heat(0.0)
-        self._solver.set_energy_bound(float("nan"))  # E0 is the settled state's
+        for _, _, setter, fresh in _BOOKS:  # the clock starts now: so do U_corr's books (E0: the settled state's)
+            getattr(self._solver, setter)(fresh)
         self._solver.sync()
         self._diag = self._read_diagnostics()
         return self._diag
@@ -311,8 +316,7 @@ class Simulation:
         order = np.argsort(s.id())
         return {"t": s.time, "steps": s.steps, "position": np.array(s.pos()[:, order].T),
                 "velocity": np.array(s.vel()[:, order].T), "density": np.array(s.rho()[order]),
-                "crossed_ever": np.array(s.crossed_ever()), "e_injected": s.injected_energy,
-                "e_withheld": s.withheld_energy, "e_bound": s.energy_bound, "e_viscous": s.viscous_heat,
+                "crossed_ever": np.array(s.crossed_ever()), **{key: getattr(s, prop) for key, prop, _, _ in _BOOKS},
                 **({"vorticity": np.array(s.vorticity()[order])} if s.vorticity() is not None else {})}
 
     def set_state(self, state: dict) -> Diagnostics:
@@ -334,11 +338,8 @@ class Simulation:
             put("crossed_ever", state["crossed_ever"])
         if "vorticity" in state and s.vorticity() is not None:  # alpha_vor's lagged state
             put("vorticity", np.asarray(state["vorticity"])[ids])
-        s.set_injected_energy(float(state.get("e_injected", 0.0)))
-        s.set_withheld_energy(float(state.get("e_withheld", 0.0)))
-        s.set_viscous_heat(float(state.get("e_viscous", 0.0)))
-        # a checkpoint without E0 (an older riada's): the bound is taken from this state
-        s.set_energy_bound(float(state.get("e_bound", float("nan"))))
+        for key, _, setter, fresh in _BOOKS:  # an older checkpoint without one: a fresh run's (E0 from this state)
+            getattr(s, setter)(float(state.get(key, fresh)))
         s.set_time(float(state["t"]))
         s.set_steps(int(state["steps"]))
         s.sync()

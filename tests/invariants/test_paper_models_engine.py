@@ -142,8 +142,8 @@ def test_dissipation_bound_keeps_the_energy_at_most_e0():
     """Bounded (the default), kind "dissipation" hands nothing back that would lift
     E_kin + E_pot above E0, the fluid's energy when the first corrected step began: every
     step that hands energy back ends at or below E0. (Between corrections the flow itself
-    can rise above E0, from the elastic energy of the compressed fluid: up to 1.04 E0 here,
-    and then it gets nothing.) C_D = 5 hands back far too much, and the bound keeps the
+    can rise above E0, through the elastic energy and the time integration: up to 1.04 E0
+    here, and then it gets nothing.) C_D = 5 hands back far too much, and the bound keeps the
     excess back. Unbounded, the same run climbs to 1.11 E0 by t = 0.4 s."""
     corr = {"kind": "dissipation", "coef": 5.0}
     a = dam_break_2d(correction=corr)
