@@ -87,6 +87,8 @@ nb::dict diagnostics_dict(const riada::Diagnostics& d) {
   r["e_injected"] = d.e_injected;
   r["e_withheld"] = d.e_withheld;
   r["e_viscous"] = d.e_viscous;
+  r["e_lost"] = d.e_lost;
+  r["e_wall"] = d.e_wall;
   r["wall_load"] = std::vector<double>(d.wall_load, d.wall_load + 6);
   r["status"] = static_cast<int>(d.status);
   r["message"] = d.message;
@@ -197,6 +199,8 @@ void bind_solver(nb::module_& m, const char* name) {
       .def("set_withheld_energy", &S::set_withheld_energy, "e"_a)
       .def_prop_ro("viscous_heat", &S::viscous_heat)
       .def("set_viscous_heat", &S::set_viscous_heat, "e"_a)
+      .def_prop_ro("numerical_loss", &S::numerical_loss)
+      .def("set_numerical_loss", &S::set_numerical_loss, "e"_a)
       .def(
           "set_probes",
           [](S& s, InReal2 pts, double interval, double S_min, std::vector<int> kinds, std::vector<double> radius,
@@ -482,6 +486,9 @@ NB_MODULE(RIADA_MODULE, m) {
     else if (kind != "none") throw std::invalid_argument("kind: none, paper or energy (dissipation is not per particle)");
     return double(riada::physics::ThermoCorrection{k, Real(coef), Real(1e-6)}.factor(Real(speed), Real(dudt), Real(dt), Real(rho)));
   }, "kind"_a, "coef"_a, "speed"_a, "dudt"_a, "dt"_a, "rho"_a);
+  t.def("lj_potential", [](double r, double D, double r0, int p1, int p2) {
+    return riada::physics::LennardJones::make(Real(D), Real(r0), p1, p2).potential(Real(r * r));
+  });
   t.def("lj_stiffness", [](double r, double D, double r0, int p1, int p2) {
     return double(riada::physics::LennardJones::make(Real(D), Real(r0), p1, p2).stiffness(Real(r * r)));
   });

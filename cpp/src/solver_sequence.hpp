@@ -105,7 +105,9 @@ double Solver<Dim, Kernel, B>::wall_reach() const {
 
 template <int Dim, class Kernel, backend::Backend B>
 void Solver<Dim, Kernel, B>::ensure_buffers() {
-  fl_.ensure(p_.compute_dudt || p_.correction_kind != CorrectionKind::none, p_.viscosity == Viscosity::alpha_vor,
+  // du/dt: the compression work (paper, energy kinds) or the viscous heat (dissipation); the loss kind needs none
+  fl_.ensure(p_.compute_dudt || (p_.correction_kind != CorrectionKind::none && p_.correction_kind != CorrectionKind::loss),
+             p_.viscosity == Viscosity::alpha_vor,
              p_.shifting_A > 0);
 }
 
@@ -145,9 +147,15 @@ Status Solver<Dim, Kernel, B>::step_once(double dt_cap) {
   // u^n, sorted; cs from u^n (scan_state at the end of the previous step)
   sort_fluid();
   if (probes_.due(clk_.t)) probes_.record(clk_.t, probes_.values(context()));  // just sorted
-  if (p_.correction_kind == CorrectionKind::dissipation && p_.correction_bounded && std::isnan(clk_.e_bound)) {
+  if (physics::whole_flow(p_.correction_kind) && p_.correction_bounded && std::isnan(clk_.e_bound)) {
     const solver::Sums e = mechanical_energy();  // E0: the first corrected step's start
     clk_.e_bound = e.a + e.b;
+  }
+  const bool loss = p_.correction_kind == CorrectionKind::loss;
+  double e_start = 0.0;  // E_kin + E_pot + E_elastic + E_wall, at this step's cs as the end's
+  if (loss) {
+    const solver::Sums e = mechanical_energy();
+    e_start = e.a + e.b + stored_energy();
   }
   const solver::Clock before = clk_;
   fl_.save_base();
@@ -161,8 +169,12 @@ Status Solver<Dim, Kernel, B>::step_once(double dt_cap) {
     update_stage(stage, dt);
     if (shift) apply_shift(dt);
   }
-  if (p_.correction_kind != CorrectionKind::none) apply_correction(dt);
-  density_filter();
+  // the loss kind counts the filter's loss too, so it filters first; the other kinds use the
+  // unfiltered density (the paper kind's rho_a), as they always have. The filter changes only
+  // rho and the whole-flow kinds only v, so for them the order changes nothing
+  if (loss) density_filter();
+  if (p_.correction_kind != CorrectionKind::none) apply_correction(dt, e_start);
+  if (!loss) density_filter();
   const double cs_before = clk_.cs;
   scan_state();
   if (nonfinite_ == 0 && p_.cs_keep_pressure && clk_.cs != cs_before) keep_pressure(cs_before);
@@ -202,6 +214,7 @@ Status Solver<Dim, Kernel, B>::restore_last_good(double dt, const solver::Clock&
   clk_.delta_e = before.delta_e;
   clk_.e_withheld = before.e_withheld;
   clk_.e_viscous = before.e_viscous;
+  clk_.e_lost = before.e_lost;
   scan_state();
   return Status::non_finite;
 }

@@ -154,7 +154,7 @@ void Solver<Dim, Kernel, B>::apply_shift(double dt) {
 }
 
 template <int Dim, class Kernel, backend::Backend B>
-void Solver<Dim, Kernel, B>::apply_correction(double dt) {
+void Solver<Dim, Kernel, B>::apply_correction(double dt, double e_start) {
   // after the RK3 update, with du/dt of the last stage's gather (same particle order)
   const physics::ThermoCorrection tc{p_.correction_kind, Real(p_.correction_coef), Real(p_.correction_v_floor)};
   const Real step = Real(dt);
@@ -170,22 +170,20 @@ void Solver<Dim, Kernel, B>::apply_correction(double dt) {
     const double heat = m * B::reduce(
         fl_.n_active, 0.0, RIADA_LAMBDA(std::int64_t i) { return double(dudt[i]); },
         RIADA_LAMBDA(double x, double y) { return x + y; });
-    const solver::Sums e = mechanical_energy();
-    const double ek = e.a;
     clk_.e_viscous += dt * heat;
-    double dE = p_.correction_coef * dt * heat;
-    if (!(dE > 0.0) || !(ek > 0.0)) return;
-    if (p_.correction_bounded) {  // never above E0: a closed tank gives the fluid no energy
-      const double room = physics::energy_room(e.a + e.b, clk_.e_bound);
-      if (dE > room) clk_.e_withheld += dE - room, dE = room;
-      if (!(dE > 0.0)) return;
-    }
-    const Real f = Real(std::sqrt(1.0 + dE / ek));
-    B::parallel_for(fl_.n_active, RIADA_LAMBDA(std::int64_t i) {
-      Vec<Dim> v = particles::load<Dim>(vel, n, static_cast<Index>(i));
-      particles::store<Dim>(vel, n, static_cast<Index>(i), v * f);
-    });
-    clk_.delta_e += dE;
+    hand_to_flow(p_.correction_coef * dt * heat, mechanical_energy());
+    return;
+  }
+  if (p_.correction_kind == CorrectionKind::loss) {
+    // E_kin + E_pot + E_elastic + E_wall: what the fluid holds, the compression and the walls'
+    // springs included, so a particle pressed into a wall or a compressed one is no loss.
+    // The fraction C_L of all the fluid has lost so far, less what was handed back or kept
+    // back before: a step that gained energy (the integrator can add some) is paid off by the
+    // next losses first, and the bound's withheld energy is not owed again later
+    const solver::Sums e = mechanical_energy();
+    const double e_end = e.a + e.b + stored_energy();
+    clk_.e_lost += e_start - e_end;
+    hand_to_flow(p_.correction_coef * clk_.e_lost - (clk_.delta_e + clk_.e_withheld), e);
     return;
   }
   clk_.delta_e += B::reduce(
@@ -203,8 +201,36 @@ void Solver<Dim, Kernel, B>::apply_correction(double dt) {
 }
 
 template <int Dim, class Kernel, backend::Backend B>
+void Solver<Dim, Kernel, B>::hand_to_flow(double dE, solver::Sums e) {
+  // dE to the whole flow: every velocity scaled by s = sqrt(1 + dE / E_kin), so the motion that
+  // carries the energy (the sloshing) gets it, not the particles that dissipate it (handed back
+  // there, it feeds the noise that dissipates it: ucorr.md). e = {E_kin, E_pot} now
+  const double ek = e.a;
+  if (!(dE > 0.0) || !(ek > 0.0)) return;
+  if (p_.correction_bounded) {  // never above E0: a closed tank gives the fluid no energy
+    const double room = physics::energy_room(e.a + e.b, clk_.e_bound);
+    if (dE > room) clk_.e_withheld += dE - room, dE = room;
+    if (!(dE > 0.0)) return;
+  }
+  const Real f = Real(std::sqrt(1.0 + dE / ek));
+  const Index n = fl_.n;
+  Real* vel = fl_.vel.data();
+  B::parallel_for(fl_.n_active, RIADA_LAMBDA(std::int64_t i) {
+    Vec<Dim> v = particles::load<Dim>(vel, n, static_cast<Index>(i));
+    particles::store<Dim>(vel, n, static_cast<Index>(i), v * f);
+  });
+  clk_.delta_e += dE;
+}
+
+template <int Dim, class Kernel, backend::Backend B>
 solver::Sums Solver<Dim, Kernel, B>::mechanical_energy() {
   return solver::mechanical_energy(fl_, clk_.mass, p_.gravity);
+}
+
+template <int Dim, class Kernel, backend::Backend B>
+double Solver<Dim, Kernel, B>::stored_energy() {
+  const Ctx ctx = context();
+  return solver::elastic_energy(fl_, clk_.mass, ctx.eos) + solver::wall_energy<B>(ctx, fl_.n_active);
 }
 
 template <int Dim, class Kernel, backend::Backend B>

@@ -73,17 +73,19 @@ class AlphaVorParams(Model):
 class CorrectionParams(Model):
     """Thermodynamic correction U_corr (paper eqs. 15-18, SPEC §3, docs/theory/ucorr.md)."""
 
-    kind: Literal["none", "paper", "energy", "dissipation"] = Field(
+    kind: Literal["none", "paper", "energy", "dissipation", "loss"] = Field(
         "none", description="U_corr: 'paper' = eq. 18, dv = coef sqrt(du/dt dt / rho) along v (paper units); "
         "'energy' = |v'|^2 = |v|^2 + 2 coef du/dt dt (coef = fraction of the compression work returned); "
         "'dissipation' = the fraction coef of the heat the artificial viscosity made in the step handed back to "
-        "the whole flow, every velocity scaled by one factor (docs/theory/ucorr.md); 'none' = off")
-    coef: float = Field(0.0, ge=0, description="U_corr coefficient: C_ucorr (paper), C_E (energy) or C_D "
-                        "(dissipation)")
+        "the whole flow, every velocity scaled by one factor (docs/theory/ucorr.md); 'loss' = the fraction coef "
+        "of all the energy the fluid has lost (the fall of E_kin + E_pot + E_elastic + E_wall over each step, summed since "
+        "t = 0) handed back the same way; 'none' = off")
+    coef: float = Field(0.0, ge=0, description="U_corr coefficient: C_ucorr (paper), C_E (energy), C_D "
+                        "(dissipation) or C_L (loss)")
     v_floor: float = Field(1e-6, ge=0, description="U_corr: below this speed (m/s) a particle has no direction "
                            "to add kinetic energy along, and is left as it is")
     bounded: bool = Field(
-        True, description="U_corr 'dissipation': never hand back more than keeps E_kin + E_pot of the fluid at or "
+        True, description="U_corr 'dissipation' and 'loss': never hand back more than keeps E_kin + E_pot of the fluid at or "
         "below E0, its value when the first corrected step began (a closed tank gives the fluid no energy; the "
         "energy kept back is the time series' e_withheld). Off = unbounded, as in session 14-15's runs. The "
         "other kinds are never bounded")

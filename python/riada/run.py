@@ -46,15 +46,17 @@ if TYPE_CHECKING:
 # often cut short to land on the output time; dt_mean is the mean step since the previous
 # row (simulated time / steps), the one to read a time-step collapse from. Energies of the fluid (J; e_injected =
 # Delta E, the kinetic energy U_corr has added since t = 0; e_withheld, what the bound E <= E0 of
-# the dissipation kind kept back; e_viscous, with that kind, the artificial viscosity's heat since
-# t = 0, its energy budget's viscous loss; e_elastic, the elastic energy the Tait EOS holds at the row's
-# cs, the budget's third term), vorticity of the last RK
+# the dissipation and loss kinds kept back; e_viscous, with the dissipation kind, the artificial viscosity's
+# heat since t = 0, its energy budget's viscous loss; e_lost, with the loss kind, the fall of
+# E_kin + E_pot + E_elastic + E_wall over the steps since t = 0, all the numerical loss; e_elastic, the
+# elastic energy the Tait EOS holds at the row's cs, the budget's third term; e_wall, the energy the
+# Lennard-Jones walls hold, its fourth), vorticity of the last RK
 # stage (alpha_vor only, 1/s, and times dp as in the paper's Fig. 5), and the fluid
 # loads on the walls (N; 2D: per metre of width) facing +x (F_xlo: the upstream end
 # wall), -x (F_xhi: the downstream end wall) and +z (F_floor); front_x is the wave-front
 # position along x (riada.post.front_position, over the first tank's floor; empty
 # without a tank).
-TIMESERIES_COLUMNS = ["t", "dt", "dt_mean", "cs", "steps", "e_kin", "e_pot", "e_total", "e_injected", "e_withheld", "e_viscous", "e_elastic", "max_v", "rho_mean",
+TIMESERIES_COLUMNS = ["t", "dt", "dt_mean", "cs", "steps", "e_kin", "e_pot", "e_total", "e_injected", "e_withheld", "e_viscous", "e_lost", "e_elastic", "e_wall", "max_v", "rho_mean",
                       "rho_std", "vort_mean", "vort_max", "vort_mean_dp", "vort_max_dp", "F_xlo", "F_xhi", "F_floor",
                       "front_x", "n_out", "n_behind_wall", "n_crossed_ever", "wall_s"]
 _EPS = 1e-9  # relative tolerance on event times

@@ -25,6 +25,7 @@ _REAL = np.dtype(_core.real_dtype)
 _BOOKS = (("e_injected", "injected_energy", "set_injected_energy", 0.0),
           ("e_withheld", "withheld_energy", "set_withheld_energy", 0.0),
           ("e_viscous", "viscous_heat", "set_viscous_heat", 0.0),
+          ("e_lost", "numerical_loss", "set_numerical_loss", 0.0),
           ("e_bound", "energy_bound", "set_energy_bound", float("nan")))
 
 
@@ -51,7 +52,9 @@ class Diagnostics:
     e_injected: float = 0.0  # kinetic energy added by U_corr since t = 0 (J)
     e_withheld: float = 0.0  # U_corr dissipation, bounded: energy the bound E <= E0 kept back (J)
     e_viscous: float = 0.0   # U_corr dissipation (any coef): the artificial viscosity's heat since t = 0 (J)
+    e_lost: float = 0.0      # U_corr loss (any coef): the fall of E_kin + E_pot + E_elastic + E_wall over the steps since t = 0 (J)
     e_elastic: float = 0.0   # elastic energy the Tait EOS holds at this cs, sum m e(rho) (J)
+    e_wall: float = 0.0      # energy the Lennard-Jones walls hold, sum m Phi(r) (J)
     # fluid force on the walls facing +x, -x, +y, -y(, +z, -z) (N), pushing outwards:
     # [0] the upstream end wall (x low), [1] the downstream one, [2*dim-2] the floor
     wall_load: tuple = (0.0,) * 6

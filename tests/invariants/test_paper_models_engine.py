@@ -165,11 +165,87 @@ def test_dissipation_bound_keeps_the_energy_at_most_e0():
     assert c.diagnostics.e_injected == 0.0 and c.diagnostics.e_viscous > 0.0
 
 
-def test_dissipation_bound_survives_a_restart_bit_for_bit():
-    """E0 and the energy kept back travel in get_state: a run continued from a state of
-    t = 0.2 s is the uninterrupted run bit for bit. A state without E0 (an older checkpoint)
-    takes it from itself."""
-    corr = {"kind": "dissipation", "coef": 5.0}
+def _held(d):
+    """E_kin + E_pot + E_elastic + E_wall: all the fluid holds (the loss kind's budget)."""
+    return d.e_total + d.e_elastic + d.e_wall
+
+
+def _fluid_energy_by_step(sim, t_end):
+    """What the fluid holds, the numerical loss and Delta E after every step to t_end."""
+    rows = []
+    while sim.time < t_end:
+        sim.step(1)
+        d = sim.diagnostics
+        rows.append((_held(d), d.e_lost, d.e_injected, d.e_withheld, d.cs))
+    return np.array(rows).T
+
+
+# cs_min 40 m/s: above 10 max|v| all the way to 0.4 s, so cs (and with it e(rho)) never changes
+# between the steps, and the time series' E_elastic is the one the loss kind measures
+STEADY_CS = 40.0
+
+
+def test_loss_kind_measures_the_fall_of_the_fluid_s_energy():
+    """kind "loss" at C_L = 0 hands nothing back, and its e_lost grows in every step by
+    exactly the fall of E_kin + E_pot + E_elastic + E_wall over that step."""
+    a = dam_break_2d(cs_min=STEADY_CS, correction={"kind": "loss", "coef": 0.0})
+    d0 = a.diagnostics
+    e, lost, injected, _, cs = _fluid_energy_by_step(a, 0.4)
+    assert np.ptp(cs) == 0.0 and injected.max() == 0.0
+    fall = -np.diff(e, prepend=_held(d0))
+    np.testing.assert_allclose(np.diff(lost, prepend=0.0), fall, rtol=0, atol=1e-9 * e[0])
+    assert lost[-1] > 0.01 * e[0]  # a dam break loses energy (the viscosity, XSPH, the walls)
+    assert (fall < 0).any()  # and some steps gain: the loss is signed
+
+
+def test_loss_kind_at_one_keeps_the_fluid_s_energy():
+    """Unbounded at C_L = 1, the loss kind hands back all the fluid has lost, less the gains it
+    has not yet paid off: after every step that hands something back, E_kin + E_pot +
+    E_elastic + E_wall is back at its value at t = 0 (to the float round-off of scaling the velocities),
+    and it is never below it. Handed back = C_L x lost + the gains not yet paid off (>= 0)."""
+    a = dam_break_2d(cs_min=STEADY_CS, correction={"kind": "loss", "coef": 1.0, "bounded": False})
+    d0 = a.diagnostics
+    e_init = _held(d0)
+    e, lost, injected, withheld, _ = _fluid_energy_by_step(a, 0.4)
+    gave = np.diff(injected, prepend=0.0) > 0
+    assert gave.sum() > 0.5 * len(gave) and withheld.max() == 0.0
+    np.testing.assert_allclose(e[gave], e_init, rtol=2e-5)
+    assert e.min() >= e_init * (1 - 2e-5)
+    np.testing.assert_allclose(injected[gave], lost[gave], rtol=1e-12)
+    assert np.all(injected >= lost - 1e-12 * e_init)
+    b = dam_break_2d(cs_min=STEADY_CS)  # uncorrected, it loses
+    b.advance(0.4)
+    assert _held(b.diagnostics) < e_init - 0.5 * lost[-1]
+
+
+def test_loss_bound_keeps_the_energy_at_most_e0():
+    """Bounded (the default), the loss kind, like the dissipation kind, never lifts
+    E_kin + E_pot above E0 by what it hands back; C_L = 3 asks for far more, the bound keeps
+    the excess back, and the books hold: handed on + kept back = C_L x lost after every step
+    that handed something on (or kept it back), and at least that after the others."""
+    a = dam_break_2d(correction={"kind": "loss", "coef": 3.0})
+    e0 = a.diagnostics.e_total
+    rows = []
+    while a.time < 0.4:
+        a.step(1)
+        d = a.diagnostics
+        rows.append((d.e_total, d.e_lost, d.e_injected + d.e_withheld, d.e_withheld))
+    e, lost, asked, withheld = np.array(rows).T
+    assert a._solver.energy_bound == pytest.approx(e0, rel=1e-12)
+    gave = np.diff(asked - withheld, prepend=0.0) > 0
+    assert gave.sum() > 10 and withheld[-1] > 0
+    assert np.all(e[gave] <= e0 * (1 + 1e-6))
+    asked_now = np.diff(asked, prepend=0.0) > 0
+    np.testing.assert_allclose(asked[asked_now], 3.0 * lost[asked_now], rtol=1e-9)
+    assert np.all(asked >= 3.0 * lost - 1e-9 * e0)
+
+
+@pytest.mark.parametrize("kind", ["dissipation", "loss"])
+def test_whole_flow_kinds_survive_a_restart_bit_for_bit(kind):
+    """E0, the energy kept back and the loss kind's e_lost travel in get_state: a run
+    continued from a state of t = 0.2 s is the uninterrupted run bit for bit. A state without
+    E0 (an older checkpoint) takes it from itself."""
+    corr = {"kind": kind, "coef": 5.0 if kind == "dissipation" else 3.0}
     a = dam_break_2d(correction=corr)
     a.advance(0.2)
     e_02 = a.diagnostics.e_total
@@ -182,7 +258,7 @@ def test_dissipation_bound_survives_a_restart_bit_for_bit():
     fa, fb = a.get_state(), b.get_state()
     for k in ("position", "velocity", "density"):
         np.testing.assert_array_equal(fa[k], fb[k])
-    keys = ("e_injected", "e_withheld", "e_bound", "e_viscous")
+    keys = ("e_injected", "e_withheld", "e_bound", "e_viscous", "e_lost")
     assert [fa[k] for k in keys] == [fb[k] for k in keys]
     c = dam_break_2d(correction=corr)
     c.set_state({k: v for k, v in state.items() if k != "e_bound"})  # an older checkpoint: no E0

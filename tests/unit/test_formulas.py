@@ -62,6 +62,21 @@ def test_lennard_jones_stiffness_matches_finite_differences():
     assert T.lj_stiffness(1.01 * r0, D, r0, 4, 2) == 0.0
 
 
+@pytest.mark.parametrize("p1, p2", [(4, 2), (12, 6)])
+def test_lennard_jones_potential_is_the_force_integrated(p1, p2):
+    # Phi(r) = int_r^r0 |f| dr' (the energy budget's wall term): zero at r0 and beyond,
+    # -dPhi/dr = |f| inside; for p1 = 4, p2 = 2 it is D (q^2 - 1)^2 / 4, q = r0 / r
+    D, r0 = 5.0, 0.0199
+    for r in (0.6 * r0, 0.8 * r0, 0.95 * r0):
+        e = 1e-3 * r  # r^2 is rounded to float inside: a smaller step only resolves round-off
+        fd = -(T.lj_potential(r + e, D, r0, p1, p2) - T.lj_potential(r - e, D, r0, p1, p2)) / (2 * e)
+        assert math.isclose(fd, T.lj_factor(r, D, r0, p1, p2) * r, rel_tol=1e-3)
+        if (p1, p2) == (4, 2):
+            assert math.isclose(T.lj_potential(r, D, r0, 4, 2), D * ((r0 / r) ** 2 - 1) ** 2 / 4, rel_tol=1e-5)
+    assert T.lj_potential(r0 * (1 - 1e-6), D, r0, p1, p2) == pytest.approx(0.0, abs=1e-9)
+    assert T.lj_potential(1.01 * r0, D, r0, p1, p2) == 0.0
+
+
 def test_time_step_eqs_7_to_9():
     h, cs, a = 0.026, 7.0, 9.81
     dt = T.time_step(h, cs, 0.01, a, 1.5, 0.3)

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import riada
 
-COLUMNS = ["t", "dt", "cs", "steps", "e_kin", "e_pot", "e_total", "e_injected", "e_withheld", "e_viscous", "e_elastic", "max_v",
+COLUMNS = ["t", "dt", "cs", "steps", "e_kin", "e_pot", "e_total", "e_injected", "e_withheld", "e_viscous", "e_lost", "e_elastic", "e_wall", "max_v",
            "vort_mean", "vort_max",
            "F_xlo", "F_xhi", "F_floor", "n_out"]
 

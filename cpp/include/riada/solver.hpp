@@ -79,6 +79,8 @@ class Solver {
   void set_withheld_energy(double e) { clk_.e_withheld = e, ++version_; }
   double viscous_heat() const { return clk_.e_viscous; }  // dissipation kind: the viscosity's heat since t = 0 (J)
   void set_viscous_heat(double e) { clk_.e_viscous = e, ++version_; }
+  double numerical_loss() const { return clk_.e_lost; }  // loss kind: the fluid's numerical loss since t = 0 (J)
+  void set_numerical_loss(double e) { clk_.e_lost = e, ++version_; }
   // Pressure probes (solver/probes.hpp): k points (Dim blocks of k); kinds[j] = 0 (or
   // kinds empty): the SPH interpolation, 1: a wall patch of radius[j] whose particles
   // each stand for wall_spacing[j]^(Dim-1) of wall; normals (Dim blocks of k, may be
@@ -129,8 +131,10 @@ class Solver {
   void sort_fluid() { fl_.sort(grid_); }
   void compute_stage_fields();  // p/rho^2, dummy p_w and, with alpha_vor, alpha from the lagged vorticity
   void gather_rates(bool wall_check, bool shift = false, bool vort = false);
-  void apply_correction(double dt);
+  void apply_correction(double dt, double e_start);  // e_start: the loss kind's energy at the step's start
+  void hand_to_flow(double dE, solver::Sums e);     // dissipation, loss: every velocity scaled
   solver::Sums mechanical_energy();  // {E_kin, E_pot} of the fluid now (J)
+  double stored_energy();            // E_elastic (at this step's cs) + E_wall of the fluid now (J)
   void ensure_buffers();
   physics::AlphaVorLopez2010 alpha_vor() const;
   double wall_reach() const;

@@ -12,6 +12,13 @@
 //                     Not per particle: factor() leaves it alone. Bounded (correction.bounded):
 //                     Delta E <= E0 - (E_kin + E_pot), E0 the fluid's energy when the first
 //                     corrected step began (energy_room).
+//   loss (riada):     the fraction C_L of the fluid's numerical loss handed back the same way:
+//                     the fall of E_kin + E_pot + E_elastic + E_wall over the step (the RK3 update, the
+//                     density filter), signed and summed since t = 0 (Clock::e_lost), so a step
+//                     that gains energy is paid off by the next losses before anything is
+//                     handed back: Delta E = max(0, C_L e_lost - handed - withheld). All the
+//                     channels (viscosity, XSPH, walls, integration), not the viscosity alone.
+//                     Bounded as the dissipation kind (correction.bounded).
 // Nothing happens where |v_a| < v_floor (no direction to add along).
 #pragma once
 
@@ -19,10 +26,15 @@
 
 namespace riada::physics {
 
-#define RIADA_CORRECTION_KINDS(X) X(none) X(paper) X(energy) X(dissipation)
+#define RIADA_CORRECTION_KINDS(X) X(none) X(paper) X(energy) X(dissipation) X(loss)
 #define RIADA_CORRECTION_VALUE(name) name,
 enum class CorrectionKind : int { RIADA_CORRECTION_KINDS(RIADA_CORRECTION_VALUE) };
 #undef RIADA_CORRECTION_VALUE
+
+// paper and energy act on each particle from its du/dt; dissipation and loss scale the whole flow
+RIADA_HD constexpr bool per_particle(CorrectionKind k) { return k == CorrectionKind::paper || k == CorrectionKind::energy; }
+// the kinds that hand energy to the whole flow, and may be bounded by E0
+RIADA_HD constexpr bool whole_flow(CorrectionKind k) { return k == CorrectionKind::dissipation || k == CorrectionKind::loss; }
 
 struct ThermoCorrection {
   CorrectionKind kind;
@@ -31,8 +43,7 @@ struct ThermoCorrection {
 
   // The factor v_a' = factor * v_a (1 where nothing is added).
   RIADA_HD Real factor(Real speed, Real dudt, Real dt, Real rho) const {
-    if (kind == CorrectionKind::none || kind == CorrectionKind::dissipation || !(dudt > Real(0)) ||
-        !(speed > v_floor))
+    if (!per_particle(kind) || !(dudt > Real(0)) || !(speed > v_floor))
       return Real(1);
     Real s = speed;
     if (kind == CorrectionKind::paper)
@@ -43,7 +54,7 @@ struct ThermoCorrection {
   }
 };
 
-// What the bounded dissipation kind may still hand back: the fluid in a closed tank with
+// What the bounded dissipation and loss kinds may still hand back: the fluid in a closed tank with
 // resting walls cannot hold more mechanical energy than it started with (E0 = e_bound).
 // NaN bound (never set): no room.
 RIADA_HD double energy_room(double e_mech, double e_bound) {

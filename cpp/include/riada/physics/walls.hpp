@@ -27,6 +27,14 @@ struct LennardJones {
     const Real q = r0 / sqrt(r2);
     return D * (ipow(q, p1) - ipow(q, p2)) / r2;
   }
+  // Potential per unit mass, Phi(r) = int_r^r0 |f| dr' = D ((q^p1 - 1)/p1 - (q^p2 - 1)/p2),
+  // q = r0/r (J/kg, zero at r0, >= 0 inside it for p1 > p2): the energy a particle pressed
+  // into the wall holds and gives back when it leaves, the energy budget's wall term (ucorr.md)
+  RIADA_HD double potential(Real r2) const {
+    if (r2 >= r02 || r2 <= Real(0)) return 0.0;
+    const double q = double(r0) / sqrt(double(r2));
+    return double(D) * ((pow(q, double(p1)) - 1.0) / p1 - (pow(q, double(p2)) - 1.0) / p2);
+  }
   // Radial stiffness k = -d|f|/dr = D ((p1+1) q^p1 - (p2+1) q^p2) / r^2 (1/s^2): a
   // particle held by the wall oscillates at omega = sqrt(k), which bounds an explicit
   // time step (integrators/time_step.hpp, docs/theory/time_step.md).

@@ -32,6 +32,9 @@ struct Clock {
   // U_corr dissipation (any coef): the heat the artificial viscosity has made since t = 0,
   // the sum over steps of dt sum_a m q_a (J): the energy budget's viscous loss (ucorr.md)
   double e_viscous = 0.0;
+  // U_corr loss (any coef): the fluid's numerical loss since t = 0, the sum over steps of the
+  // fall of E_kin + E_pot + E_elastic + E_wall across the RK3 update and the density filter (J, signed)
+  double e_lost = 0.0;
   std::int64_t steps = 0;
 };
 
@@ -68,6 +71,24 @@ Sums mechanical_energy(FluidStore<Dim, B>& fl, double m, const double* gravity) 
       RIADA_LAMBDA(Sums a, Sums b) { return Sums{a.a + b.a, a.b + b.b}; });
 }
 
+// sum_a m e(rho_a), the elastic energy the Tait EOS holds at eos's cs (J; physics/eos.hpp)
+template <int Dim, class B>
+double elastic_energy(FluidStore<Dim, B>& fl, double m, const physics::TaitEOS& eos) {
+  const Real* rho = fl.rho.data();
+  return B::reduce(
+      fl.n_active, 0.0, RIADA_LAMBDA(std::int64_t i) { return m * eos.energy(double(rho[i])); },
+      RIADA_LAMBDA(double a, double b) { return a + b; });
+}
+
+// sum_a m sum_b Phi(r_ab), the energy the Lennard-Jones walls hold (J; interactions/wall_energy.hpp)
+template <class B, class Ctx>
+double wall_energy(const Ctx& ctx, Index n_active) {
+  const auto we = ctx.wall_energy();
+  return B::reduce(
+      n_active, 0.0, RIADA_LAMBDA(std::int64_t a) { return we(static_cast<Index>(a)); },
+      RIADA_LAMBDA(double a, double b) { return a + b; });
+}
+
 // ctx: solver/context.hpp of the current state with its stage fields (p/rho^2, p_w)
 template <int Dim, class B, class Ctx>
 void measure(Diagnostics& d, const Ctx& ctx, FluidStore<Dim, B>& fl, Index n_boundary, bool dummy_walls,
@@ -79,11 +100,8 @@ void measure(Diagnostics& d, const Ctx& ctx, FluidStore<Dim, B>& fl, Index n_bou
   const Sums r = B::reduce(
       na, Sums{}, RIADA_LAMBDA(std::int64_t i) { return Sums{double(rho[i]), double(rho[i]) * rho[i]}; },
       RIADA_LAMBDA(Sums a, Sums b) { return Sums{a.a + b.a, a.b + b.b}; });
-  const physics::TaitEOS eos = ctx.eos;  // at this step's cs
-  const double m = clk.mass;
-  d.e_elastic = B::reduce(
-      na, 0.0, RIADA_LAMBDA(std::int64_t i) { return m * eos.energy(double(rho[i])); },
-      RIADA_LAMBDA(double a, double b) { return a + b; });
+  d.e_elastic = elastic_energy(fl, clk.mass, ctx.eos);  // at this step's cs
+  d.e_wall = wall_energy<B>(ctx, na);
   d.t = clk.t;
   d.dt = clk.dt;
   d.cs = clk.cs;
@@ -105,6 +123,7 @@ void measure(Diagnostics& d, const Ctx& ctx, FluidStore<Dim, B>& fl, Index n_bou
   d.e_injected = clk.delta_e;
   d.e_withheld = clk.e_withheld;
   d.e_viscous = clk.e_viscous;
+  d.e_lost = clk.e_lost;
   d.vort_mean = d.vort_max = 0.0;
   if (!fl.vort.empty()) {
     const Real* w = fl.vort.data();
