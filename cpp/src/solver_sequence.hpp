@@ -152,10 +152,10 @@ Status Solver<Dim, Kernel, B>::step_once(double dt_cap) {
     clk_.e_bound = e.a + e.b;
   }
   const bool loss = p_.correction_kind == CorrectionKind::loss;
-  double e_start = 0.0;  // E_kin + E_pot + E_elastic + E_wall, at this step's cs as the end's
+  double e_start = 0.0;  // E_kin + E_pot + E_wall
   if (loss) {
     const solver::Sums e = mechanical_energy();
-    e_start = e.a + e.b + stored_energy();
+    e_start = e.a + e.b + wall_energy();
   }
   const solver::Clock before = clk_;
   fl_.save_base();
@@ -169,12 +169,8 @@ Status Solver<Dim, Kernel, B>::step_once(double dt_cap) {
     update_stage(stage, dt);
     if (shift) apply_shift(dt);
   }
-  // the loss kind counts the filter's loss too, so it filters first; the other kinds use the
-  // unfiltered density (the paper kind's rho_a), as they always have. The filter changes only
-  // rho and the whole-flow kinds only v, so for them the order changes nothing
-  if (loss) density_filter();
   if (p_.correction_kind != CorrectionKind::none) apply_correction(dt, e_start);
-  if (!loss) density_filter();
+  density_filter();
   const double cs_before = clk_.cs;
   scan_state();
   if (nonfinite_ == 0 && p_.cs_keep_pressure && clk_.cs != cs_before) keep_pressure(cs_before);

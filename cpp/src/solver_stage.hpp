@@ -175,13 +175,15 @@ void Solver<Dim, Kernel, B>::apply_correction(double dt, double e_start) {
     return;
   }
   if (p_.correction_kind == CorrectionKind::loss) {
-    // E_kin + E_pot + E_elastic + E_wall: what the fluid holds, the compression and the walls'
-    // springs included, so a particle pressed into a wall or a compressed one is no loss.
+    // E_kin + E_pot + E_wall: the walls' springs included, so a particle pressed into a wall
+    // is no loss. Not E_elastic: its size is set by cs, which jumps with max|v| between steps
+    // (the paper's cs = 10 max|v|: 25 -> 110 m/s and back within 0.01 s), and at such a cs a
+    // few compressed particles hold hundreds of joules that no work put there (ucorr.md).
     // The fraction C_L of all the fluid has lost so far, less what was handed back or kept
     // back before: a step that gained energy (the integrator can add some) is paid off by the
     // next losses first, and the bound's withheld energy is not owed again later
     const solver::Sums e = mechanical_energy();
-    const double e_end = e.a + e.b + stored_energy();
+    const double e_end = e.a + e.b + wall_energy();
     clk_.e_lost += e_start - e_end;
     hand_to_flow(p_.correction_coef * clk_.e_lost - (clk_.delta_e + clk_.e_withheld), e);
     return;
@@ -228,9 +230,8 @@ solver::Sums Solver<Dim, Kernel, B>::mechanical_energy() {
 }
 
 template <int Dim, class Kernel, backend::Backend B>
-double Solver<Dim, Kernel, B>::stored_energy() {
-  const Ctx ctx = context();
-  return solver::elastic_energy(fl_, clk_.mass, ctx.eos) + solver::wall_energy<B>(ctx, fl_.n_active);
+double Solver<Dim, Kernel, B>::wall_energy() {
+  return solver::wall_energy<B>(context(), fl_.n_active);
 }
 
 template <int Dim, class Kernel, backend::Backend B>

@@ -78,7 +78,7 @@ class CorrectionParams(Model):
         "'energy' = |v'|^2 = |v|^2 + 2 coef du/dt dt (coef = fraction of the compression work returned); "
         "'dissipation' = the fraction coef of the heat the artificial viscosity made in the step handed back to "
         "the whole flow, every velocity scaled by one factor (docs/theory/ucorr.md); 'loss' = the fraction coef "
-        "of all the energy the fluid has lost (the fall of E_kin + E_pot + E_elastic + E_wall over each step, summed since "
+        "of all the energy the fluid has lost (the fall of E_kin + E_pot + E_wall over each step, summed since "
         "t = 0) handed back the same way; 'none' = off")
     coef: float = Field(0.0, ge=0, description="U_corr coefficient: C_ucorr (paper), C_E (energy), C_D "
                         "(dissipation) or C_L (loss)")

@@ -48,7 +48,7 @@ if TYPE_CHECKING:
 # Delta E, the kinetic energy U_corr has added since t = 0; e_withheld, what the bound E <= E0 of
 # the dissipation and loss kinds kept back; e_viscous, with the dissipation kind, the artificial viscosity's
 # heat since t = 0, its energy budget's viscous loss; e_lost, with the loss kind, the fall of
-# E_kin + E_pot + E_elastic + E_wall over the steps since t = 0, all the numerical loss; e_elastic, the
+# E_kin + E_pot + E_wall over the steps since t = 0, all the numerical loss; e_elastic, the
 # elastic energy the Tait EOS holds at the row's cs, the budget's third term; e_wall, the energy the
 # Lennard-Jones walls hold, its fourth), vorticity of the last RK
 # stage (alpha_vor only, 1/s, and times dp as in the paper's Fig. 5), and the fluid

@@ -52,7 +52,7 @@ class Diagnostics:
     e_injected: float = 0.0  # kinetic energy added by U_corr since t = 0 (J)
     e_withheld: float = 0.0  # U_corr dissipation, bounded: energy the bound E <= E0 kept back (J)
     e_viscous: float = 0.0   # U_corr dissipation (any coef): the artificial viscosity's heat since t = 0 (J)
-    e_lost: float = 0.0      # U_corr loss (any coef): the fall of E_kin + E_pot + E_elastic + E_wall over the steps since t = 0 (J)
+    e_lost: float = 0.0      # U_corr loss (any coef): the fall of E_kin + E_pot + E_wall over the steps since t = 0 (J)
     e_elastic: float = 0.0   # elastic energy the Tait EOS holds at this cs, sum m e(rho) (J)
     e_wall: float = 0.0      # energy the Lennard-Jones walls hold, sum m Phi(r) (J)
     # fluid force on the walls facing +x, -x, +y, -y(, +z, -z) (N), pushing outwards:

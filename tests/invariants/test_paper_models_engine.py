@@ -166,8 +166,9 @@ def test_dissipation_bound_keeps_the_energy_at_most_e0():
 
 
 def _held(d):
-    """E_kin + E_pot + E_elastic + E_wall: all the fluid holds (the loss kind's budget)."""
-    return d.e_total + d.e_elastic + d.e_wall
+    """E_kin + E_pot + E_wall: what the loss kind counts (the Lennard-Jones walls' springs
+    included; E_elastic is not, its size is set by cs: ucorr.md)."""
+    return d.e_total + d.e_wall
 
 
 def _fluid_energy_by_step(sim, t_end):
@@ -176,44 +177,41 @@ def _fluid_energy_by_step(sim, t_end):
     while sim.time < t_end:
         sim.step(1)
         d = sim.diagnostics
-        rows.append((_held(d), d.e_lost, d.e_injected, d.e_withheld, d.cs))
+        rows.append((_held(d), d.e_lost, d.e_injected, d.e_withheld))
     return np.array(rows).T
-
-
-# cs_min 40 m/s: above 10 max|v| all the way to 0.4 s, so cs (and with it e(rho)) never changes
-# between the steps, and the time series' E_elastic is the one the loss kind measures
-STEADY_CS = 40.0
 
 
 def test_loss_kind_measures_the_fall_of_the_fluid_s_energy():
     """kind "loss" at C_L = 0 hands nothing back, and its e_lost grows in every step by
-    exactly the fall of E_kin + E_pot + E_elastic + E_wall over that step."""
-    a = dam_break_2d(cs_min=STEADY_CS, correction={"kind": "loss", "coef": 0.0})
+    exactly the fall of E_kin + E_pot + E_wall over that step."""
+    a = dam_break_2d(correction={"kind": "loss", "coef": 0.0})
     d0 = a.diagnostics
-    e, lost, injected, _, cs = _fluid_energy_by_step(a, 0.4)
-    assert np.ptp(cs) == 0.0 and injected.max() == 0.0
+    e, lost, injected, _ = _fluid_energy_by_step(a, 0.4)
+    assert injected.max() == 0.0
     fall = -np.diff(e, prepend=_held(d0))
     np.testing.assert_allclose(np.diff(lost, prepend=0.0), fall, rtol=0, atol=1e-9 * e[0])
-    assert lost[-1] > 0.01 * e[0]  # a dam break loses energy (the viscosity, XSPH, the walls)
-    assert (fall < 0).any()  # and some steps gain: the loss is signed
+    assert lost[-1] > 0.005 * e[0]  # a dam break loses energy (the viscosity, XSPH, the walls)
+    # and some steps gain: the loss is signed (at cs 7 m/s the column's elastic energy, 1.5 % of
+    # E_pot, turns into motion as it collapses); the water in the floor's springs is counted
+    assert (fall < 0).any() and a.diagnostics.e_wall > 0
 
 
 def test_loss_kind_at_one_keeps_the_fluid_s_energy():
     """Unbounded at C_L = 1, the loss kind hands back all the fluid has lost, less the gains it
     has not yet paid off: after every step that hands something back, E_kin + E_pot +
-    E_elastic + E_wall is back at its value at t = 0 (to the float round-off of scaling the velocities),
+    E_wall is back at its value at t = 0 (to the float round-off of scaling the velocities),
     and it is never below it. Handed back = C_L x lost + the gains not yet paid off (>= 0)."""
-    a = dam_break_2d(cs_min=STEADY_CS, correction={"kind": "loss", "coef": 1.0, "bounded": False})
+    a = dam_break_2d(correction={"kind": "loss", "coef": 1.0, "bounded": False})
     d0 = a.diagnostics
     e_init = _held(d0)
-    e, lost, injected, withheld, _ = _fluid_energy_by_step(a, 0.4)
+    e, lost, injected, withheld = _fluid_energy_by_step(a, 0.4)
     gave = np.diff(injected, prepend=0.0) > 0
-    assert gave.sum() > 0.5 * len(gave) and withheld.max() == 0.0
+    assert gave.sum() > 10 and withheld.max() == 0.0
     np.testing.assert_allclose(e[gave], e_init, rtol=2e-5)
     assert e.min() >= e_init * (1 - 2e-5)
     np.testing.assert_allclose(injected[gave], lost[gave], rtol=1e-12)
     assert np.all(injected >= lost - 1e-12 * e_init)
-    b = dam_break_2d(cs_min=STEADY_CS)  # uncorrected, it loses
+    b = dam_break_2d()  # uncorrected, it loses
     b.advance(0.4)
     assert _held(b.diagnostics) < e_init - 0.5 * lost[-1]
 
@@ -245,7 +243,7 @@ def test_whole_flow_kinds_survive_a_restart_bit_for_bit(kind):
     """E0, the energy kept back and the loss kind's e_lost travel in get_state: a run
     continued from a state of t = 0.2 s is the uninterrupted run bit for bit. A state without
     E0 (an older checkpoint) takes it from itself."""
-    corr = {"kind": kind, "coef": 5.0 if kind == "dissipation" else 3.0}
+    corr = {"kind": kind, "coef": 5.0}
     a = dam_break_2d(correction=corr)
     a.advance(0.2)
     e_02 = a.diagnostics.e_total

@@ -134,7 +134,7 @@ class Solver {
   void apply_correction(double dt, double e_start);  // e_start: the loss kind's energy at the step's start
   void hand_to_flow(double dE, solver::Sums e);     // dissipation, loss: every velocity scaled
   solver::Sums mechanical_energy();  // {E_kin, E_pot} of the fluid now (J)
-  double stored_energy();            // E_elastic (at this step's cs) + E_wall of the fluid now (J)
+  double wall_energy();              // E_wall: what the Lennard-Jones walls hold now (J)
   void ensure_buffers();
   physics::AlphaVorLopez2010 alpha_vor() const;
   double wall_reach() const;

@@ -13,8 +13,8 @@
 //                     Delta E <= E0 - (E_kin + E_pot), E0 the fluid's energy when the first
 //                     corrected step began (energy_room).
 //   loss (riada):     the fraction C_L of the fluid's numerical loss handed back the same way:
-//                     the fall of E_kin + E_pot + E_elastic + E_wall over the step (the RK3 update, the
-//                     density filter), signed and summed since t = 0 (Clock::e_lost), so a step
+//                     the fall of E_kin + E_pot + E_wall over the step (E_wall: the
+//                     Lennard-Jones walls' springs), signed and summed since t = 0 (Clock::e_lost), so a step
 //                     that gains energy is paid off by the next losses before anything is
 //                     handed back: Delta E = max(0, C_L e_lost - handed - withheld). All the
 //                     channels (viscosity, XSPH, walls, integration), not the viscosity alone.

@@ -33,7 +33,7 @@ struct Clock {
   // the sum over steps of dt sum_a m q_a (J): the energy budget's viscous loss (ucorr.md)
   double e_viscous = 0.0;
   // U_corr loss (any coef): the fluid's numerical loss since t = 0, the sum over steps of the
-  // fall of E_kin + E_pot + E_elastic + E_wall across the RK3 update and the density filter (J, signed)
+  // fall of E_kin + E_pot + E_wall over each step (J, signed; not E_elastic: ucorr.md)
   double e_lost = 0.0;
   std::int64_t steps = 0;
 };
