@@ -60,3 +60,41 @@ def test_calibrated_correction_reaches_the_physical_count(row):
         assert n1.count == PHYSICAL[H]
     else:
         assert abs(n1.count - PHYSICAL[H]) <= 1, f"{n1.count} impacts, outside the round-off spread of +-1"
+
+
+# The loss kind (ucorr.md, "Kind loss"; issue 24): one coefficient, calibrated by ensemble on
+# H30 at dp 0.02, for every dp and both columns. The goal is the ensemble's median at the
+# physical count, with no member above E_pi at 10 s. ensemble.csv holds the calibration (the row
+# marked calibrated) and what the other rows measured; RIADA_VALIDATION_DPS picks the dp, as above.
+ENSEMBLE = pd.read_csv(HERE / "ensemble.csv", comment="#")
+LOSS_SET = ["physics.C_cv=1.0", "physics.correction.kind=loss", "run.perturb_velocity=1e-6"]
+
+
+def loss_coefficient() -> float:
+    cal = ENSEMBLE[(ENSEMBLE["kind"] == "loss") & (ENSEMBLE["role"] == "calibrated")]
+    assert len(cal) == 1, "ensemble.csv: one calibrated row of the loss kind"
+    return float(cal["coef"].iloc[0])
+
+
+def loss_members(H, dp, coef, n):
+    out = []
+    for seed in range(1, n + 1):
+        case = load(REPO / "cases" / f"lobovsky_h{H}_dp{dp:g}.toml",
+                    [*BASE, *LOSS_SET, f"physics.correction.coef={coef!r}", f"run.perturb_seed={seed}"])
+        out.append(run_cached(case, f"impacts_h{H}_dp{dp:g}_loss_{coef:g}_seed{seed}", threads=case.run.threads))
+    return out
+
+
+@pytest.mark.parametrize("H", [30, 60])
+@pytest.mark.parametrize("dp", [float(x) for x in os.environ.get("RIADA_VALIDATION_DPS", "0.02").split()])
+def test_loss_kind_one_coefficient_gives_the_physical_count(H, dp):
+    coef = loss_coefficient()
+    members = loss_members(H, dp, coef, int(os.environ.get("RIADA_VALIDATION_MEMBERS", "5")))
+    counts = [run_impacts(r).count for r in members]
+    e_ratio = [energy_budget(r.timeseries).E_end / energy_budget(r.timeseries).E0 for r in members]
+    median = sorted(counts)[len(counts) // 2]
+    print(f"H{H} dp {dp}: loss kind C_L {coef}: impacts {counts}, median {median} (physical model {PHYSICAL[H]}); "
+          f"E(10 s) / E_pi {[round(e, 3) for e in e_ratio]}")
+    assert all(r.info["status"] == "finished" for r in members), [r.info["message"] for r in members]
+    assert max(e_ratio) <= 1.0, "a corrected member holds more than E_pi at 10 s"
+    assert median == PHYSICAL[H]
