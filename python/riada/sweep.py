@@ -19,11 +19,11 @@ extract from each run:
 
 Each point of the grid is one run, in `OUT/runs/<key>/`, where key is a hash of the
 resolved case (every value that decides the run, whatever the sweep calls it): a
-finished run there is read, not run again, so a rerun of the same sweep (or another
-sweep through the same point) computes nothing twice. Runs are Dask tasks on an
-embedded LocalCluster, or on an existing cluster given its scheduler address; a run
-that fails or whose worker dies is retried once, then recorded with its error, and
-the sweep goes on. The results gather into `OUT/results.csv` and `OUT/summary.png`.
+run that has ended by itself there (finished, failed or escaped) is read, not run again,
+so a rerun of the same sweep (or another sweep through the same point) computes nothing
+twice. Runs are Dask tasks on an embedded LocalCluster, or on an existing cluster given
+its scheduler address; a run whose worker dies (or that was cut short) is run again once,
+a run that failed is recorded with its error, and the sweep goes on. The results gather into `OUT/results.csv` and `OUT/summary.png`.
 """
 
 from __future__ import annotations
@@ -225,20 +225,28 @@ def extract_values(run_dir: str | Path, extracts: list[Extract]) -> dict[str, fl
     return out
 
 
+# The ends a run reaches by itself: run again, it ends the same way (the engine is deterministic
+# on one build), so a retry or a rerun of the sweep reads them instead of repeating an hour-long
+# run that blew up. Interrupted or io_error runs (and folders without run.json) are run again.
+ENDED_BY_ITSELF = ("finished", "failed", "escaped")
+
+
 def run_point(case_path: str, overrides: list[str], run_dir: str, extracts: list[dict],
               threads: int | None = None) -> dict:
-    """Run (or read, when already finished) one point; returns its extracts. Raises
-    RunFailed for a run that ended unfinished, so that the scheduler retries it."""
+    """Run (or read, when it has already ended by itself) one point; returns its extracts.
+    Raises RunFailed for a run that did not finish, so that the sweep records it (and the
+    scheduler retries it: a run cut short is run again, one that failed is read again)."""
     from .io import read_run
     from .simulation import Simulation
 
     rd = Path(run_dir)
     exs = [Extract.model_validate(e) for e in extracts]
-    reused = (rd / "run.json").exists() and read_run(rd).info.get("status") == "finished"
+    status = read_run(rd).info.get("status") if (rd / "run.json").exists() else None
+    reused = status in ENDED_BY_ITSELF
     t0 = time.perf_counter()
     if not reused:
         if rd.exists():
-            shutil.rmtree(rd)  # an unfinished run (killed worker, earlier failure): start again
+            shutil.rmtree(rd)  # cut short (killed worker, interrupted, a write error): start again
         Simulation.from_case(load_case(case_path, overrides), threads=threads).run(rd)
     info = read_run(rd).info
     if info.get("status") != "finished":

@@ -122,6 +122,12 @@ def test_a_failing_run_is_recorded_and_the_sweep_goes_on(tmp_path):
     assert list(df["status"]) == ["finished", "failed"]
     assert "escaped" in df["error"].iloc[1]
     assert df["E_end"].iloc[0] > 0
+    # it ended by itself, so a rerun of the sweep reads it (and fails it again) without running it
+    failed_run = tmp_path / "out" / df["run_dir"].iloc[1] / "run.json"
+    stamp = failed_run.stat().st_mtime_ns
+    again = run_sweep(path, tmp_path / "out", workers=2, progress=False)
+    assert list(again["status"]) == ["finished", "failed"] and "escaped" in again["error"].iloc[1]
+    assert failed_run.stat().st_mtime_ns == stamp
 
 
 @pytest.mark.slow

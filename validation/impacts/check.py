@@ -67,33 +67,37 @@ def test_calibrated_correction_reaches_the_physical_count(row):
 # physical count, with no member above E_pi at 10 s. ensemble.csv holds the calibration (the row
 # marked calibrated) and what the other rows measured; RIADA_VALIDATION_DPS picks the dp, as above.
 ENSEMBLE = pd.read_csv(HERE / "ensemble.csv", comment="#")
-LOSS_SET = ["physics.C_cv=1.0", "physics.correction.kind=loss", "run.perturb_velocity=1e-6"]
+LOSS_SET = ["physics.correction.kind=loss", "run.perturb_velocity=1e-6"]
+TIME_STEP = {"ccv1": ["physics.C_cv=1.0"], "limits": ["physics.C_cv=1.0", "physics.C_lj=1.0", "physics.C_ac=1.0"]}
 
 
-def loss_coefficient() -> float:
+def loss_calibration() -> tuple[float, str]:
+    """The calibrated coefficient of the loss kind and the time step it was calibrated with."""
     cal = ENSEMBLE[(ENSEMBLE["kind"] == "loss") & (ENSEMBLE["role"] == "calibrated")]
     assert len(cal) == 1, "ensemble.csv: one calibrated row of the loss kind"
-    return float(cal["coef"].iloc[0])
+    return float(cal["coef"].iloc[0]), str(cal["time_step"].iloc[0])
 
 
-def loss_members(H, dp, coef, n):
+def loss_members(H, dp, coef, time_step, n):
     out = []
     for seed in range(1, n + 1):
         case = load(REPO / "cases" / f"lobovsky_h{H}_dp{dp:g}.toml",
-                    [*BASE, *LOSS_SET, f"physics.correction.coef={coef!r}", f"run.perturb_seed={seed}"])
-        out.append(run_cached(case, f"impacts_h{H}_dp{dp:g}_loss_{coef:g}_seed{seed}", threads=case.run.threads))
+                    [*BASE, *TIME_STEP[time_step], *LOSS_SET, f"physics.correction.coef={coef!r}",
+                     f"run.perturb_seed={seed}"])
+        name = f"impacts_h{H}_dp{dp:g}_loss_{coef:g}_{time_step}_seed{seed}"
+        out.append(run_cached(case, name, threads=case.run.threads))
     return out
 
 
 @pytest.mark.parametrize("H", [30, 60])
 @pytest.mark.parametrize("dp", [float(x) for x in os.environ.get("RIADA_VALIDATION_DPS", "0.02").split()])
 def test_loss_kind_one_coefficient_gives_the_physical_count(H, dp):
-    coef = loss_coefficient()
-    members = loss_members(H, dp, coef, int(os.environ.get("RIADA_VALIDATION_MEMBERS", "5")))
+    coef, time_step = loss_calibration()
+    members = loss_members(H, dp, coef, time_step, int(os.environ.get("RIADA_VALIDATION_MEMBERS", "5")))
     counts = [run_impacts(r).count for r in members]
     e_ratio = [energy_budget(r.timeseries).E_end / energy_budget(r.timeseries).E0 for r in members]
     median = sorted(counts)[len(counts) // 2]
-    print(f"H{H} dp {dp}: loss kind C_L {coef}: impacts {counts}, median {median} (physical model {PHYSICAL[H]}); "
+    print(f"H{H} dp {dp}: loss kind C_L {coef} ({time_step}): impacts {counts}, median {median} (physical model {PHYSICAL[H]}); "
           f"E(10 s) / E_pi {[round(e, 3) for e in e_ratio]}")
     assert all(r.info["status"] == "finished" for r in members), [r.info["message"] for r in members]
     assert max(e_ratio) <= 1.0, "a corrected member holds more than E_pi at 10 s"

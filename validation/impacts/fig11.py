@@ -1,6 +1,9 @@
 """The paper's Fig. 11 from the saved calibrations: the calibrated U_corr coefficient
 against dp (each kind, H30 and H60; the bar reaches down to the largest tried value
-below the target) and the energy that coefficient injects in the run, Delta E(T) / E_pi.
+below the target) and the energy that coefficient injects in the run, Delta E(T) / E_pi;
+and, from ensemble.csv, the ensembles' median impact count against the coefficient for each
+case (the loss kind, one coefficient for every dp: docs/theory/ucorr.md), with the members'
+spread as a bar and the physical counts 7 (H30) and 9 (H60) as lines.
 
     python validation/impacts/fig11.py [OUT.png]       (default: calibration/fig11.png)
 
@@ -38,11 +41,11 @@ def main() -> None:
 
     out = Path(sys.argv[1]) if len(sys.argv) > 1 else HERE / "calibration" / "fig11.png"
     df = calibrated_rows()
-    fig, ax = plt.subplots(1, 2, figsize=(10, 3.8))
+    fig, ax = plt.subplots(1, 3, figsize=(15, 3.8))
     for (H, kind, tank), g in df.groupby(["H", "kind", "tank"]):
         g = g.sort_values("dp")
         line = ax[0].errorbar(g["dp"], g["coef"], yerr=[g["coef"] - g["lo"], 0 * g["coef"]], fmt="o-", capsize=3,
-                              label=f"H{H}, {kind}, {tank}")
+                              label=f"H{H}, {kind}, {tank}, C_cv 1.5")
         col = line[0].get_color()
         ax[1].plot(g["dp"], g["dE_over_Epi"], "o-", color=col, label=f"H{H}, {kind}, {tank}")
         for _, r in g.iterrows():
@@ -56,6 +59,26 @@ def main() -> None:
               title="coefficient against dp (Fig. 11b; hollow: target jumped over)")
     ax[1].set(xlabel="dp (m)", ylabel="Delta E(T) / E_pi", title="injected energy at that coefficient (Fig. 11a)")
     ax[1].set_ylim(bottom=0)
+    ens = pd.read_csv(HERE / "ensemble.csv", comment="#")
+    target = {30: 7, 60: 9}
+    for (H, kind, step), g in ens.groupby(["H", "kind", "time_step"]):  # the coefficients whose median hit the target
+        hit = g[g["median"] == g["H"].map(target)].groupby("dp")["coef"].agg(["min", "max"]).reset_index()
+        if len(hit):
+            ax[0].errorbar(hit["dp"], hit["min"], yerr=[0 * hit["min"], hit["max"] - hit["min"]], fmt="s--", capsize=3,
+                           label=f"H{H}, {kind}, by ensemble, {step} (bar: all that hit)")
+    ens = ens[ens["median"].notna()]  # an ensemble whose members all failed has no count
+    for (H, dp, kind, step), g in ens.groupby(["H", "dp", "kind", "time_step"]):
+        g = g.sort_values("coef")
+        counts = [[int(c) for c in str(s).split() if c != "x"] for s in g["counts"]]
+        lo = [m - min(c) for m, c in zip(g["median"], counts)]
+        hi = [max(c) - m for m, c in zip(g["median"], counts)]
+        ax[2].errorbar(g["coef"], g["median"], yerr=[lo, hi], fmt="s-", capsize=3,
+                       label=f"H{H}, dp {dp:g}, {kind}, {step} ({int(g['members'].max())} members)")
+    for H, n in ((30, 7), (60, 9)):
+        ax[2].axhline(n, color="grey", lw=0.8, ls=":")
+        ax[2].annotate(f"physical model H{H}", (ax[2].get_xlim()[0], n), fontsize=7, xytext=(2, 2),
+                       textcoords="offset points")
+    ax[2].set(xlabel="coefficient", ylabel="median impacts in 10 s", title="ensembles (ensemble.csv; bar: members' range)")
     for a in ax:
         a.grid(alpha=0.3, which="both")
         a.legend(fontsize=7)

@@ -1,4 +1,5 @@
-// Loads of the fluid on the walls, for diagnostics (docs/theory/analysis.md): the
+// Loads of the fluid on the walls, and the energy their springs hold, for diagnostics
+// (docs/theory/analysis.md): the
 // Lennard-Jones forces of paper eq. 6 summed per wall orientation. A wall particle
 // belongs to bin 2d (its normal points mostly along +e_d: a wall at the low-d side of
 // the fluid, e.g. the upstream end wall or the floor) or 2d + 1 (mostly along -e_d: the
@@ -64,6 +65,18 @@ struct WallLoads {
                                       add_load<Dim>(s, wall.nrm(b), rab, -double(mass * k));  // on the wall: -m k r_ab
                                     });
     return s;
+  }
+  // The energy the same springs hold for particle a, m sum_b Phi(r_ab) (J; Phi: physics/walls.hpp):
+  // a particle pressed into the wall stores it and gets it back when it leaves, so E_kin + E_pot
+  // alone swings by it at every impact (the energy budget's wall term, U_corr's loss kind: ucorr.md)
+  RIADA_HD double energy(Index a) const {
+    double e = 0.0;
+    const Vec<Dim> ra = fluid.r(a);
+    int c[Dim] = {};
+    grid.coords(ra, c);
+    neighbors::for_each_wall_within<Walk>(grid, wall_cell_start, wall, ra, c, lj.r02,
+                                    [&](Index, const Vec<Dim>&, Real r2) { e += lj.potential(r2); });
+    return double(mass) * e;
   }
 };
 

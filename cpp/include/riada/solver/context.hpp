@@ -8,7 +8,6 @@
 #include "riada/interactions/dummy_pressure.hpp"
 #include "riada/interactions/mdbc_density.hpp"
 #include "riada/interactions/probe.hpp"
-#include "riada/interactions/wall_energy.hpp"
 #include "riada/interactions/wall_loads.hpp"
 #include "riada/interactions/wall_probe.hpp"
 #include "riada/interactions/wall_side.hpp"
@@ -82,7 +81,6 @@ struct Context {
     return {kernel, eos, grid, cell_start, fluid, dummy, dummy_ghost, mass, dummy_p_min, dummy_p, dummy_rho};
   }
   interactions::WallLoads<Dim, Walk> wall_loads() const { return {lj, grid, wall_cell_start, fluid, wall, mass}; }
-  interactions::WallEnergy<Dim, Walk> wall_energy() const { return {lj, grid, wall_cell_start, fluid, wall, mass}; }
   interactions::DummyWallLoads<Dim, Kernel, Walk> dummy_wall_loads() const {
     particles::FluidView<Dim> f = fluid;
     f.prho2 = prho2;

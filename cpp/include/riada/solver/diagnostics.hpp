@@ -80,12 +80,12 @@ double elastic_energy(FluidStore<Dim, B>& fl, double m, const physics::TaitEOS& 
       RIADA_LAMBDA(double a, double b) { return a + b; });
 }
 
-// sum_a m sum_b Phi(r_ab), the energy the Lennard-Jones walls hold (J; interactions/wall_energy.hpp)
+// sum_a m sum_b Phi(r_ab), the energy the Lennard-Jones walls hold (J; interactions/wall_loads.hpp)
 template <class B, class Ctx>
 double wall_energy(const Ctx& ctx, Index n_active) {
-  const auto we = ctx.wall_energy();
+  const auto wl = ctx.wall_loads();
   return B::reduce(
-      n_active, 0.0, RIADA_LAMBDA(std::int64_t a) { return we(static_cast<Index>(a)); },
+      n_active, 0.0, RIADA_LAMBDA(std::int64_t a) { return wl.energy(static_cast<Index>(a)); },
       RIADA_LAMBDA(double a, double b) { return a + b; });
 }
 

@@ -80,7 +80,7 @@ struct Diagnostics {
   double e_withheld = 0.0;    // U_corr (dissipation, bounded): energy the bound E <= E0 kept back since t = 0 (J)
   double e_viscous = 0.0;     // U_corr (dissipation): heat of the artificial viscosity since t = 0 (J)
   double e_lost = 0.0;        // U_corr (loss): the fluid's numerical loss of E_kin + E_pot + E_wall since t = 0 (J)
-  double e_wall = 0.0;        // energy the Lennard-Jones walls hold, sum m Phi(r) (J; interactions/wall_energy.hpp)
+  double e_wall = 0.0;        // energy the Lennard-Jones walls hold, sum m Phi(r) (J; interactions/wall_loads.hpp)
   double wall_load[6] = {};   // fluid force on walls facing +x, -x, +y, -y(, +z, -z) (N), interactions/wall_loads.hpp
   Status status = Status::ok;
   std::string message;        // what went wrong, when status != ok
