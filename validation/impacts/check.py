@@ -64,27 +64,30 @@ def test_calibrated_correction_reaches_the_physical_count(row):
 
 # The loss kind (ucorr.md, "Kind loss"; issue 24): one coefficient, calibrated by ensemble on
 # H30 at dp 0.02, for every dp and both columns. The goal is the ensemble's median at the
-# physical count, with no member above E_pi at 10 s. ensemble.csv holds the calibration (the row
-# marked calibrated) and what the other rows measured; RIADA_VALIDATION_DPS picks the dp, as above.
+# physical count, with no member above E_pi at 10 s. ensemble.csv holds the calibrations (one row
+# marked calibrated per setting) and what the other rows measured; RIADA_VALIDATION_DPS picks the
+# dp, as above, and RIADA_VALIDATION_LOSS_SETTING the setting (default riada: the riada preset as
+# the case files have it, what a user gets).
 ENSEMBLE = pd.read_csv(HERE / "ensemble.csv", comment="#")
 LOSS_SET = ["physics.correction.kind=loss", "run.perturb_velocity=1e-6"]
-TIME_STEP = {"ccv1": ["physics.C_cv=1.0"], "limits": ["physics.C_cv=1.0", "physics.C_lj=1.0", "physics.C_ac=1.0"]}
+SETTING = {"paper_ccv1": [*BASE, "physics.C_cv=1.0"],
+           "paper_limits": [*BASE, "physics.C_cv=1.0", "physics.C_lj=1.0", "physics.C_ac=1.0"],
+           "riada": []}
 
 
-def loss_calibration() -> tuple[float, str]:
-    """The calibrated coefficient of the loss kind and the time step it was calibrated with."""
-    cal = ENSEMBLE[(ENSEMBLE["kind"] == "loss") & (ENSEMBLE["role"] == "calibrated")]
-    assert len(cal) == 1, "ensemble.csv: one calibrated row of the loss kind"
-    return float(cal["coef"].iloc[0]), str(cal["time_step"].iloc[0])
+def loss_calibration(setting: str) -> float:
+    """The calibrated coefficient of the loss kind with the settings `setting` (ensemble.csv)."""
+    cal = ENSEMBLE[(ENSEMBLE["kind"] == "loss") & (ENSEMBLE["role"] == "calibrated") & (ENSEMBLE["setting"] == setting)]
+    assert len(cal) == 1, f"ensemble.csv: one calibrated row of the loss kind with setting {setting}"
+    return float(cal["coef"].iloc[0])
 
 
-def loss_members(H, dp, coef, time_step, n):
+def loss_members(H, dp, coef, setting, n):
     out = []
     for seed in range(1, n + 1):
         case = load(REPO / "cases" / f"lobovsky_h{H}_dp{dp:g}.toml",
-                    [*BASE, *TIME_STEP[time_step], *LOSS_SET, f"physics.correction.coef={coef!r}",
-                     f"run.perturb_seed={seed}"])
-        name = f"impacts_h{H}_dp{dp:g}_loss_{coef:g}_{time_step}_seed{seed}"
+                    [*SETTING[setting], *LOSS_SET, f"physics.correction.coef={coef!r}", f"run.perturb_seed={seed}"])
+        name = f"impacts_h{H}_dp{dp:g}_loss_{coef:g}_{setting}_seed{seed}"
         out.append(run_cached(case, name, threads=case.run.threads))
     return out
 
@@ -92,12 +95,13 @@ def loss_members(H, dp, coef, time_step, n):
 @pytest.mark.parametrize("H", [30, 60])
 @pytest.mark.parametrize("dp", [float(x) for x in os.environ.get("RIADA_VALIDATION_DPS", "0.02").split()])
 def test_loss_kind_one_coefficient_gives_the_physical_count(H, dp):
-    coef, time_step = loss_calibration()
-    members = loss_members(H, dp, coef, time_step, int(os.environ.get("RIADA_VALIDATION_MEMBERS", "5")))
+    setting = os.environ.get("RIADA_VALIDATION_LOSS_SETTING", "riada")
+    coef = loss_calibration(setting)
+    members = loss_members(H, dp, coef, setting, int(os.environ.get("RIADA_VALIDATION_MEMBERS", "5")))
     counts = [run_impacts(r).count for r in members]
     e_ratio = [energy_budget(r.timeseries).E_end / energy_budget(r.timeseries).E0 for r in members]
     median = sorted(counts)[len(counts) // 2]
-    print(f"H{H} dp {dp}: loss kind C_L {coef} ({time_step}): impacts {counts}, median {median} (physical model {PHYSICAL[H]}); "
+    print(f"H{H} dp {dp}: loss kind C_L {coef} ({setting}): impacts {counts}, median {median} (physical model {PHYSICAL[H]}); "
           f"E(10 s) / E_pi {[round(e, 3) for e in e_ratio]}")
     assert all(r.info["status"] == "finished" for r in members), [r.info["message"] for r in members]
     assert max(e_ratio) <= 1.0, "a corrected member holds more than E_pi at 10 s"

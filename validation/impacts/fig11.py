@@ -61,19 +61,19 @@ def main() -> None:
     ax[1].set_ylim(bottom=0)
     ens = pd.read_csv(HERE / "ensemble.csv", comment="#")
     target = {30: 7, 60: 9}
-    for (H, kind, step), g in ens.groupby(["H", "kind", "time_step"]):  # the coefficients whose median hit the target
+    for (H, kind, setting), g in ens.groupby(["H", "kind", "setting"]):  # the coefficients whose median hit the target
         hit = g[g["median"] == g["H"].map(target)].groupby("dp")["coef"].agg(["min", "max"]).reset_index()
         if len(hit):
             ax[0].errorbar(hit["dp"], hit["min"], yerr=[0 * hit["min"], hit["max"] - hit["min"]], fmt="s--", capsize=3,
-                           label=f"H{H}, {kind}, by ensemble, {step} (bar: all that hit)")
+                           label=f"H{H}, {kind}, by ensemble, {setting} (bar: all that hit)")
     ens = ens[ens["median"].notna()]  # an ensemble whose members all failed has no count
-    for (H, dp, kind, step), g in ens.groupby(["H", "dp", "kind", "time_step"]):
+    for (H, dp, kind, setting), g in ens.groupby(["H", "dp", "kind", "setting"]):
         g = g.sort_values("coef")
         counts = [[int(c) for c in str(s).split() if c != "x"] for s in g["counts"]]
         lo = [m - min(c) for m, c in zip(g["median"], counts)]
         hi = [max(c) - m for m, c in zip(g["median"], counts)]
         ax[2].errorbar(g["coef"], g["median"], yerr=[lo, hi], fmt="s-", capsize=3,
-                       label=f"H{H}, dp {dp:g}, {kind}, {step} ({int(g['members'].max())} members)")
+                       label=f"H{H}, dp {dp:g}, {kind}, {setting} ({int(g['members'].max())} members)")
     for H, n in ((30, 7), (60, 9)):
         ax[2].axhline(n, color="grey", lw=0.8, ls=":")
         ax[2].annotate(f"physical model H{H}", (ax[2].get_xlim()[0], n), fontsize=7, xytext=(2, 2),
