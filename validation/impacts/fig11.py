@@ -81,7 +81,7 @@ def main() -> None:
     ax[2].set(xlabel="coefficient", ylabel="median impacts in 10 s", title="ensembles (ensemble.csv; bar: members' range)")
     for a in ax:
         a.grid(alpha=0.3, which="both")
-        a.legend(fontsize=7)
+        a.legend(fontsize=7, loc="lower right" if a is ax[2] else "best")
     fig.tight_layout()
     fig.savefig(out, dpi=110)
     print(df[["H", "dp", "kind", "tank", "coef", "lo", "exact", "T", "dE_over_Epi"]].to_string(index=False))
