@@ -151,9 +151,10 @@ void bind_solver(nb::module_& m, const char* name) {
             else if (field == "rho") put(s.rho(), n, Real{});
             else if (field == "crossed_ever") put(s.crossed_ever(), n, std::uint8_t{});
             else if (field == "vorticity" && s.vorticity()) put(s.vorticity(), n, Real{});
+            else if (field == "xsph_correction" && s.xsph_correction()) put(s.xsph_correction(), Dim * n, Real{});
             else throw std::invalid_argument("set_field: no field '" + field + "' in this solver");
           },
-          "field"_a, "values"_a, "write a field (pos, vel: (dim, n); rho, crossed_ever, vorticity: (n,)); call sync() after")
+          "field"_a, "values"_a, "write a field (pos, vel, xsph_correction: (dim, n); rho, crossed_ever, vorticity: (n,)); call sync() after")
       .def("step", &S::step, "n"_a, nb::call_guard<nb::gil_scoped_release>())
       .def("advance", &S::advance, "t_end"_a, "max_steps"_a, nb::call_guard<nb::gil_scoped_release>())
       .def("evaluate_rates", &S::evaluate_rates, nb::call_guard<nb::gil_scoped_release>())
@@ -191,6 +192,10 @@ void bind_solver(nb::module_& m, const char* name) {
         if (!s.vorticity()) return nb::none();
         return nb::cast(view1(s, s.vorticity()));
       })
+      .def("xsph_correction", [view2](S& s) -> nb::object {
+        if (!s.xsph_correction()) return nb::none();
+        return nb::cast(view2(s, s.xsph_correction()));
+      }, "xsph_continuity: XSPH's correction dr/dt - v of the last gather, (dim, n); None otherwise")
       .def_prop_ro("injected_energy", &S::injected_energy)
       .def("set_injected_energy", &S::set_injected_energy, "e"_a)
       .def_prop_ro("energy_bound", &S::energy_bound)

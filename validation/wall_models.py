@@ -29,6 +29,8 @@ COMBOS = {  # name -> physics overrides
 # volume (docs/theory/clumping.md); the table in validation/README.md, "XSPH in the wall-model table"
 COMBOS |= {f"dummy_fourtakas_xsph{tag}": [*COMBOS["dummy_fourtakas"], f"physics.xsph_eps={eps}"]
            for tag, eps in (("0", 0.0), ("025", 0.25))}
+# ... and with continuity moved by the XSPH velocity (session 22), which keeps the volume
+COMBOS |= {"dummy_fourtakas_xcont": [*COMBOS["dummy_fourtakas"], "physics.xsph_continuity=true"]}
 CHECKS = [  # (label, folder, extra overrides, env)
     ("martin_moyce", "front_martin_moyce", [], {}),
     ("h300_dp0.02", "lobovsky_h300_first_impact", ["physics.dp=0.02"], {}),

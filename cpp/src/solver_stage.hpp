@@ -70,6 +70,9 @@ void Solver<Dim, Kernel, B>::gather_rates(bool wall_check, bool shift, bool vort
   f.wall_cell_start = ctx.wall_cell_start;
   f.wall_reach2 = Real(wall_reach() * wall_reach());
   f.fluid = fl_.view(true);
+  const bool alpha_vor = p_.viscosity == Viscosity::alpha_vor;
+  if (!alpha_vor) f.fluid.alpha = nullptr;  // buffers kept from an earlier alpha_vor setting are stale
+  if (p_.xsph_continuity) f.fluid.xc = fl_.xsc.data();
   f.wall = ctx.wall;
   f.dummy = ctx.dummy;
   f.dummy_cell_start = ctx.dummy_cell_start;
@@ -78,7 +81,8 @@ void Solver<Dim, Kernel, B>::gather_rates(bool wall_check, bool shift, bool vort
   const Index n = fl_.n;
   f.out = particles::RatesView<Dim>{fl_.drdt.data(), fl_.dvdt.data(), fl_.drho.data(), fl_.or_null(fl_.dudt),
                                     wall_check && (p_.C_lj > 0 || p_.C_ac > 0) ? fl_.omega2.data() : nullptr,
-                                    shift ? fl_.gradc.data() : nullptr, vort ? fl_.or_null(fl_.vort) : nullptr, n};
+                                    shift ? fl_.gradc.data() : nullptr,
+                                    vort && alpha_vor ? fl_.or_null(fl_.vort) : nullptr, n};
   f.gravity = ctx.gravity;
   f.mass = ctx.mass;
   f.cs = Real(clk_.cs);
@@ -94,18 +98,26 @@ void Solver<Dim, Kernel, B>::gather_rates(bool wall_check, bool shift, bool vort
   ++gather_passes_[walk_ == backend::GatherWalk::direct ? 0 : 1];
   B::gather_rates(f, fl_.n_active, walk_);
   // behind-wall flags of this state -> ids that ever crossed; inactive (out-of-box)
-  // particles are frozen: zero rates
+  // particles are frozen: zero rates; xsph_continuity: XSPH's correction dr/dt - v of
+  // this gather, for the next one's continuity (read by every neighbour during the pass,
+  // so written only after it)
   const Index na = fl_.n_active;
   Real *drdt = fl_.drdt.data(), *dvdt = fl_.dvdt.data(), *drho = fl_.drho.data();
-  Real *dudt = fl_.or_null(fl_.dudt), *w = vort ? fl_.or_null(fl_.vort) : nullptr;
+  Real *dudt = fl_.or_null(fl_.dudt), *w = vort && alpha_vor ? fl_.or_null(fl_.vort) : nullptr;
+  Real* xc = p_.xsph_continuity ? fl_.xsc.data() : nullptr;
+  const Real* vel = fl_.vel.data();
   std::uint8_t *behind = fl_.behind.data(), *ever = fl_.crossed_ever.data();
   const Index* id = fl_.id.data();
   B::parallel_for(n, RIADA_LAMBDA(std::int64_t i) {
     if (i < na) {
       if (wall_check && behind[i]) ever[id[i]] = 1;
+      if (xc)
+        for (int d = 0; d < Dim; ++d) xc[d * n + i] = drdt[d * n + i] - vel[d * n + i];
       return;
     }
     for (int d = 0; d < Dim; ++d) drdt[d * n + i] = dvdt[d * n + i] = Real(0);
+    if (xc)
+      for (int d = 0; d < Dim; ++d) xc[d * n + i] = Real(0);
     drho[i] = Real(0);
     if (dudt) dudt[i] = Real(0);
     if (w) w[i] = Real(0);

@@ -118,6 +118,11 @@ class PhysicsParams(Model):
         "motion next to clumped neighbours (the correction divided by sum (m/rhobar) W where that exceeds 1; "
         "nothing changes where the kernel sum is regular); riada's addition against phantom velocities and "
         "the wall bursts they set off, False = the paper (docs/theory/xsph.md)")
+    xsph_continuity: bool = Field(
+        False, description="move the density with the velocity the particles move with: continuity sums "
+        "(v_ab + dv^_a - dv^_b) . grad W, dv^ = XSPH's correction of the previous gather (one stage behind), "
+        "so the density records the XSPH motion and the fluid keeps its volume; False = the paper, continuity "
+        "with the momentum velocity v (docs/theory/xsph.md)")
     gravity: tuple[float, ...] = Field((0.0, 0.0, -9.81), description="gravity vector (m/s^2), 2 or 3 components; in a case file the default follows dim")
     kernel: KernelName = Field("wendland_c2", description="smoothing kernel")
     boundary: Literal["lennard_jones", "dummy_adami2012", "mdbc_english2022"] = Field(

@@ -320,7 +320,9 @@ class Simulation:
         return {"t": s.time, "steps": s.steps, "position": np.array(s.pos()[:, order].T),
                 "velocity": np.array(s.vel()[:, order].T), "density": np.array(s.rho()[order]),
                 "crossed_ever": np.array(s.crossed_ever()), **{key: getattr(s, prop) for key, prop, _, _ in _BOOKS},
-                **({"vorticity": np.array(s.vorticity()[order])} if s.vorticity() is not None else {})}
+                **({"vorticity": np.array(s.vorticity()[order])} if s.vorticity() is not None else {}),
+                **({"xsph_correction": np.array(s.xsph_correction()[:, order].T)}
+                   if s.xsph_correction() is not None else {})}
 
     def set_state(self, state: dict) -> Diagnostics:
         """Put back a state from `get_state` (same particles, same parameters)."""
@@ -341,6 +343,8 @@ class Simulation:
             put("crossed_ever", state["crossed_ever"])
         if "vorticity" in state and s.vorticity() is not None:  # alpha_vor's lagged state
             put("vorticity", np.asarray(state["vorticity"])[ids])
+        if "xsph_correction" in state and s.xsph_correction() is not None:  # xsph_continuity's lagged state
+            put("xsph_correction", np.asarray(state["xsph_correction"]).T[:, ids])
         for key, _, setter, fresh in _BOOKS:  # an older checkpoint without one: a fresh run's (E0 from this state)
             getattr(s, setter)(float(state.get(key, fresh)))
         s.set_time(float(state["t"]))

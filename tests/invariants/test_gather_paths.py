@@ -27,6 +27,13 @@ CASES = {
     # delta-SPH together with an extra: the loop compiled with both flags
     "dummy_walls+fourtakas+tensile": {"boundary": "dummy_adami2012", "density_filter": "delta_sph_fourtakas2019",
                                       "tensile_eps": 0.2},
+    # continuity with the lagged XSPH correction: alone, with dummies, and with every other flag
+    "xsph_continuity": {"xsph_continuity": True},
+    "dummy_walls+fourtakas+xsph_continuity": {"boundary": "dummy_adami2012",
+                                              "density_filter": "delta_sph_fourtakas2019", "xsph_continuity": True},
+    "alpha_vor+dissipation+fourtakas+xsph_continuity": {"viscosity": "alpha_vor", "xsph_continuity": True,
+                                                        "density_filter": "delta_sph_fourtakas2019",
+                                                        "correction": {"kind": "dissipation", "coef": 0.5}},
 }
 
 
@@ -76,8 +83,8 @@ def rates(sim, direct):
 @pytest.mark.parametrize("case", sorted(CASES))
 def test_vector_gather_equals_direct_walk(flowing_state, dim, case):
     sim = flowing(flowing_state, dim, **CASES[case])
-    # alpha_vor: each evaluation takes alpha from the vorticity of the one before, so
-    # one evaluation first makes both walks see the vorticity of this state
+    # alpha_vor (xsph_continuity): each evaluation takes alpha (XSPH's correction) from the
+    # one before, so one evaluation first makes both walks see those of this state
     rates(sim, True)
     ref, vec = rates(sim, True), rates(sim, False)
     assert ref.keys() == vec.keys()

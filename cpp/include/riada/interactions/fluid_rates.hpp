@@ -1,6 +1,8 @@
 // One gather pass per RK stage: for a fluid particle a, sum over its neighbours
 // everything the stage needs (SPEC §1):
 //   drho_a/dt = sum_b m v_ab . grad_a W_ab  [+ delta-SPH diffusion]
+//               (xsph_continuity: v_ab + dv^_a - dv^_b, with XSPH's correction dv^ of the
+//               previous gather, so that the density follows the motion dr/dt)
 //   dv_a/dt   = - sum_b m (P_a + P_b + Pi_ab) grad_a W_ab + g + sum_walls f_LJ
 //   (with dummy walls, b runs over the dummies within 2h too, in continuity and momentum)
 //               [- damping v_a: dynamic relaxation, used only to settle a fluid at rest]
@@ -56,12 +58,13 @@ struct Features {
   bool vort;    // vorticity wanted
   bool delta;   // delta-SPH diffusion
   bool extras;  // tensile, shifting or the viscous heating may be on
+  bool xcont;   // continuity with the XSPH velocity (xsph_continuity)
 };
 
 // The same, fixed at compile time (the CPU path instantiates one loop per set).
-template <bool Alpha, bool Vort, bool Delta, bool Extras>
+template <bool Alpha, bool Vort, bool Delta, bool Extras, bool XCont>
 struct StaticFeatures {
-  static constexpr bool alpha = Alpha, vort = Vort, delta = Delta, extras = Extras;
+  static constexpr bool alpha = Alpha, vort = Vort, delta = Delta, extras = Extras, xcont = XCont;
 };
 
 // Everything summed over the neighbours b of a; one pair's share has the same form.
@@ -115,7 +118,8 @@ struct FluidRates {
   // The features this functor's settings ask for.
   RIADA_HD Features features() const {
     return Features{fluid.alpha != nullptr, out.vort != nullptr, use_delta,
-                    tensile.eps > Real(0) || out.gradc != nullptr || (dudt_heat && out.dudt != nullptr)};
+                    tensile.eps > Real(0) || out.gradc != nullptr || (dudt_heat && out.dudt != nullptr),
+                    fluid.xc != nullptr};
   }
 
   // State of particle a that every one of its pairs reads.
@@ -123,9 +127,11 @@ struct FluidRates {
     Vec<Dim> r, v;
     Real rho, P, alpha;
     Index a;
+    Vec<Dim> xc;  // XSPH's lagged correction (zero without xsph_continuity)
   };
   RIADA_HD Self self(Index a) const {
-    return Self{fluid.r(a), fluid.v(a), fluid.rho[a], fluid.prho2[a], fluid.alpha ? fluid.alpha[a] : alpha, a};
+    return Self{fluid.r(a), fluid.v(a), fluid.rho[a], fluid.prho2[a], fluid.alpha ? fluid.alpha[a] : alpha, a,
+                fluid.xc ? particles::load<Dim>(fluid.xc, fluid.n, a) : Vec<Dim>::zero()};
   }
 
   // One pointer per field component, indexed by a plain int: the vector loop then
@@ -133,6 +139,7 @@ struct FluidRates {
   struct Cols {
     const Real* r[Dim];
     const Real* v[Dim];
+    const Real* xc[Dim];  // null without xsph_continuity
     const Real *rho, *P, *alpha;
   };
   RIADA_HD Cols cols() const {
@@ -140,6 +147,7 @@ struct FluidRates {
     for (int d = 0; d < Dim; ++d) {
       C.r[d] = fluid.pos + static_cast<std::size_t>(d) * fluid.n;
       C.v[d] = fluid.vel + static_cast<std::size_t>(d) * fluid.n;
+      C.xc[d] = fluid.xc ? fluid.xc + static_cast<std::size_t>(d) * fluid.n : nullptr;
     }
     C.rho = fluid.rho, C.P = fluid.prho2, C.alpha = fluid.alpha;
     return C;
@@ -169,7 +177,14 @@ struct FluidRates {
     const Real mF = mass * F;
     const Real fp = physics::momentum_pair(mF, A.P, P_b, R, pi);
     const Real xw = xsph.weight(mass, rhobar, w);  // eps m W / rhobar
-    t.cont = mF * vr;
+    const Real cv = mF * vr;  // continuity with the momentum velocities
+    if (feat.xcont) {  // ... or with the velocities the particles move with (lagged correction)
+      Real vhr = vr;
+      for (int d = 0; d < Dim; ++d) vhr += (A.xc[d] - C.xc[d][b]) * rab[d];
+      t.cont = mF * vhr;
+    } else {
+      t.cont = cv;
+    }
     t.xs_S = mass / rhobar * w;
     for (int d = 0; d < Dim; ++d) {
       t.acc[d] = fp * rab[d];
@@ -185,7 +200,7 @@ struct FluidRates {
     // The extras are computed whenever one of them is on, and read only where asked
     // for (finish): no condition on a run-time flag inside the vector loop.
     if (feat.extras) {
-      t.heat = Real(0.5) * pi * t.cont;  // a's half of the pair's Pi work (dudt_heat)
+      t.heat = Real(0.5) * pi * cv;  // a's half of the pair's Pi work (dudt_heat)
       const Real V_b = mass / rho_b;     // shifting (out.gradc)
       const Real sw = shifting.weight(V_b, w) * F;
       for (int d = 0; d < Dim; ++d) t.gradc[d] = sw * rab[d];
@@ -215,7 +230,7 @@ struct FluidRates {
     const Real vr = dot(A.v, rab);
     const Real pi = visc.pi_ab(vr, r2, A.alpha, cs, Real(0.5) * (A.rho + rho_b));
     const Real fp = physics::momentum_pair(mF, A.P, physics::p_over_rho2(dummy_p[b], rho_b), Real(0), pi);
-    t.cont = mF * vr;
+    t.cont = feat.xcont ? mF * dot(A.v + A.xc, rab) : mF * vr;  // the static wall has no XSPH motion
     if (feat.delta) t.diff = delta.term<Dim>(A.rho, rho_b, rab, r2 * F, r2, mass / rho_b);
     if (feat.extras) t.heat = pi * mF * vr;  // the whole pair's Pi work: the static wall takes none
     for (int d = 0; d < Dim; ++d) t.acc[d] = fp * rab[d], t.D[d] = mF * rab[d];

@@ -30,6 +30,9 @@ struct FluidView {
   const Real* prho2;  // p_a / rho_a^2, precomputed once per stage
   const Real* alpha;  // per-particle alpha (alpha_vor hook); nullptr: constant alpha
   Index n;            // stride of the vector fields (number of fluid particles)
+  // XSPH's correction dv^ = dr/dt - v of the previous gather (Dim blocks), which
+  // continuity adds to v (xsph_continuity); nullptr: continuity with v
+  const Real* xc = nullptr;
   RIADA_HD Vec<Dim> r(Index i) const { return load<Dim>(pos, n, i); }
   RIADA_HD Vec<Dim> v(Index i) const { return load<Dim>(vel, n, i); }
 };

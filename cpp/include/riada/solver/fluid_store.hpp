@@ -36,6 +36,7 @@ struct FluidStore {
   Buf<Real> pos, vel, rho, pos0, vel0, rho0;               // stage u and base u^n
   Buf<Real> drdt, dvdt, drho, dudt, prho2, omega2, gradc;  // rates, p/rho^2, dt and shifting terms
   Buf<Real> vort, alpha;  // alpha_vor: vorticity (state, lagged) and this stage's alpha
+  Buf<Real> xsc;          // xsph_continuity: XSPH's correction dr/dt - v of the last gather (state, lagged)
   Buf<Index> id, key, perm, slot, cell_start;
   Buf<std::uint8_t> behind;        // by sorted index, set by the wall-side check
   Buf<std::uint8_t> crossed_ever;  // by particle id
@@ -73,13 +74,14 @@ struct FluidStore {
   }
 
   // allocated when a model first needs them; vorticity starts at 0 (a fluid at rest)
-  void ensure(bool want_dudt, bool want_alpha_vor, bool want_shift) {
+  void ensure(bool want_dudt, bool want_alpha_vor, bool want_shift, bool want_xsc) {
     if (want_dudt && dudt.empty()) dudt.assign(n, Real(0));
     if (want_alpha_vor && vort.empty()) {
       vort.assign(n, Real(0));
       alpha.assign(n, Real(0));
     }
     if (want_shift && gradc.empty()) gradc.resize(pos.size());
+    if (want_xsc && xsc.empty()) xsc.assign(pos.size(), Real(0));  // the first gather: continuity with v
   }
 
   void sort(const neighbors::CellGrid<Dim>& grid) {
@@ -101,6 +103,7 @@ struct FluidStore {
     permute<B>(rho0, pm, n, tmp);
     permute<B>(id, pm, n, slot.data());
     permute<B>(vort, pm, n, tmp);
+    permute<B>(xsc, pm, n, tmp);
     n_active = B::load(cell_start.data(), grid.ncells);  // the out-of-box bin starts here
   }
 
@@ -127,7 +130,7 @@ struct FluidStore {
   std::size_t bytes() const {
     auto b = [](const auto& v) { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
     return b(pos) + b(vel) + b(rho) + b(pos0) + b(vel0) + b(rho0) + b(drdt) + b(dvdt) + b(drho) + b(dudt) +
-           b(prho2) + b(omega2) + b(gradc) + b(vort) + b(alpha) + b(id) + b(key) + b(perm) + b(slot) +
+           b(prho2) + b(omega2) + b(gradc) + b(vort) + b(alpha) + b(xsc) + b(id) + b(key) + b(perm) + b(slot) +
            b(cell_start) + b(behind) + b(crossed_ever);
   }
 };

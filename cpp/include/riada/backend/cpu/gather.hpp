@@ -145,20 +145,26 @@ void run_gather(const R& f, Index n, GatherWalk walk) {
     return;
   }
   const interactions::Features ft = f.features();
-  auto go = [&]<bool A, bool V, bool D, bool X>() {
+  if (ft.alpha != ft.vort) {  // alpha_vor sets both; no loop is compiled for one without the other
+    Exec::parallel_for_dynamic(n, [&](std::int64_t a) { f(static_cast<Index>(a)); });
+    return;
+  }
+  auto go = [&]<bool AV, bool D, bool X, bool XC>() {
     Exec::parallel_for_dynamic(n, [&](std::int64_t a) {
-      vector_gather<interactions::StaticFeatures<A, V, D, X>>(f, static_cast<Index>(a));
+      vector_gather<interactions::StaticFeatures<AV, AV, D, X, XC>>(f, static_cast<Index>(a));
     });
   };
   // one loop per set of flags: 16 instantiations per solver variant
-  auto go_x = [&]<bool A, bool V, bool D>() {
-    ft.extras ? go.template operator()<A, V, D, true>() : go.template operator()<A, V, D, false>();
+  auto go_x = [&]<bool AV, bool D, bool X>() {
+    ft.xcont ? go.template operator()<AV, D, X, true>() : go.template operator()<AV, D, X, false>();
   };
-  auto go_d = [&]<bool A, bool V>() {
-    ft.delta ? go_x.template operator()<A, V, true>() : go_x.template operator()<A, V, false>();
+  auto go_e = [&]<bool AV, bool D>() {
+    ft.extras ? go_x.template operator()<AV, D, true>() : go_x.template operator()<AV, D, false>();
   };
-  if (ft.alpha) ft.vort ? go_d.template operator()<true, true>() : go_d.template operator()<true, false>();
-  else ft.vort ? go_d.template operator()<false, true>() : go_d.template operator()<false, false>();
+  auto go_d = [&]<bool AV>() {
+    ft.delta ? go_e.template operator()<AV, true>() : go_e.template operator()<AV, false>();
+  };
+  ft.alpha ? go_d.template operator()<true>() : go_d.template operator()<false>();
 }
 
 }  // namespace riada::backend::cpu
