@@ -9,6 +9,7 @@ fluid particle; writes the same as JSON. Numbers, not a pass/fail test.
     python benchmarks/bench_dambreak.py --dp 0.01 --threads 2 --repeat 5
     python benchmarks/bench_dambreak.py --model basic       # without alpha_vor and U_corr
     python benchmarks/bench_dambreak.py --model riada       # dummy walls + delta-SPH
+    python benchmarks/bench_dambreak.py --model riada_xcont # the same + xsph_continuity
 
 The default model is the one the performance issue measures: the engine's defaults
 (PhysicsParams: Lennard-Jones walls and the sigma clip, the riada preset of sessions
@@ -66,6 +67,9 @@ MODELS = {
     # the riada preset's walls and filter (python/riada/case/presets.py): dummy walls and
     # delta-SPH, whose pairs within 2h count as pair interactions
     "riada": {"boundary": "dummy_adami2012", "density_filter": "delta_sph_fourtakas2019"},
+    # the same with continuity moved by the XSPH velocity (docs/theory/xsph.md)
+    "riada_xcont": {"boundary": "dummy_adami2012", "density_filter": "delta_sph_fourtakas2019",
+                    "xsph_continuity": True},
 }
 
 
@@ -102,7 +106,8 @@ def main() -> None:
     ap.add_argument("--t-span", type=float, default=None, help="simulated time measured (s)")
     ap.add_argument("--model", choices=sorted(MODELS), default="paper",
                     help="paper: alpha_vor + U_corr (default); basic: constant alpha, no correction; "
-                    "riada: the riada preset's dummy walls and delta-SPH, constant alpha")
+                    "riada: the riada preset's dummy walls and delta-SPH, constant alpha; riada_xcont: the same with "
+                    "xsph_continuity")
     ap.add_argument("--out", type=Path, default=Path(__file__).parent / "results" / "dambreak.json")
     args = ap.parse_args()
     rows = []

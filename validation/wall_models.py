@@ -31,6 +31,8 @@ COMBOS |= {f"dummy_fourtakas_xsph{tag}": [*COMBOS["dummy_fourtakas"], f"physics.
            for tag, eps in (("0", 0.0), ("025", 0.25))}
 # ... and with continuity moved by the XSPH velocity (session 22), which keeps the volume
 COMBOS |= {"dummy_fourtakas_xcont": [*COMBOS["dummy_fourtakas"], "physics.xsph_continuity=true"]}
+# ... and with particle shifting too (Lind et al. 2012, A = 2; docs/theory/shifting.md)
+COMBOS |= {"dummy_fourtakas_xcont_shift": [*COMBOS["dummy_fourtakas_xcont"], "physics.shifting_A=2.0"]}
 CHECKS = [  # (label, folder, extra overrides, env)
     ("martin_moyce", "front_martin_moyce", [], {}),
     ("h300_dp0.02", "lobovsky_h300_first_impact", ["physics.dp=0.02"], {}),

@@ -72,7 +72,9 @@ ENSEMBLE = pd.read_csv(HERE / "ensemble.csv", comment="#")
 LOSS_SET = ["physics.correction.kind=loss", "run.perturb_velocity=1e-6"]
 SETTING = {"paper_ccv1": [*BASE, "physics.C_cv=1.0"],
            "paper_limits": [*BASE, "physics.C_cv=1.0", "physics.C_lj=1.0", "physics.C_ac=1.0"],
-           "riada": []}
+           "riada": [],
+           # the riada preset with continuity moved by the XSPH velocity (docs/theory/xsph.md, session 22)
+           "riada_xcont": ["physics.xsph_continuity=true"]}
 
 
 def loss_calibration(setting: str) -> float:
