@@ -73,8 +73,8 @@ LOSS_SET = ["physics.correction.kind=loss", "run.perturb_velocity=1e-6"]
 SETTING = {"paper_ccv1": [*BASE, "physics.C_cv=1.0"],
            "paper_limits": [*BASE, "physics.C_cv=1.0", "physics.C_lj=1.0", "physics.C_ac=1.0"],
            "riada": [],
-           # the riada preset with continuity moved by the XSPH velocity (docs/theory/xsph.md, session 22)
-           "riada_xcont": ["physics.xsph_continuity=true"]}
+           # the riada preset of sessions 13-21: plain XSPH (docs/theory/xsph.md)
+           "riada_s13": ["physics.xsph_continuity=false"]}
 
 
 def loss_calibration(setting: str) -> float:

@@ -36,7 +36,7 @@ def save(name: str, cal: Path, extra: list[Path]) -> None:
         info = {k: r.info.get(k) for k in ("case", "status", "message", "t", "steps", "wall_s", "threads", "particles",
                                            "build")}  # build: its CPU target (a count can differ on another)
         info["physics"] = {k: r.case["physics"].get(k) for k in ("dp", "viscosity", "correction", "xsph_eps",
-                                                                 "xsph_bounded", "boundary", "density_filter",
+                                                                 "xsph_bounded", "xsph_continuity", "boundary", "density_filter",
                                                                  "C_cv", "C_lj", "C_ac", "alpha")}
         info["walls"] = r.case.get("walls")  # open or closed tank (docs/theory/geometry.md)
         info["run"] = {k: r.case.get("run", {}).get(k) for k in ("perturb_velocity", "perturb_seed")}  # ensemble members

@@ -3,9 +3,11 @@
 ``riada`` is riada's own defaults (`PhysicsParams`) with the wall model and density
 filter that won the wall-model table (validation/README.md, session 13): dummy walls
 (Adami et al. 2012) with the delta-SPH of Fourtakas et al. (2019), against the paper's
-Lennard-Jones walls with the sigma clip and mDBC. STL walls have no dummy layers: a case
-with an STL wall keeps the Lennard-Jones walls and the clip (`preset_values`), as before
-session 13. ``paper`` reproduces the
+Lennard-Jones walls with the sigma clip and mDBC, and (session 22) continuity moved by the
+XSPH velocity (`xsph_continuity`, docs/theory/xsph.md), which keeps the fluid's volume that
+plain XSPH loses (validation/README.md, "XSPH in the wall-model table"). STL walls have no
+dummy layers: a case with an STL wall keeps the Lennard-Jones walls and the clip
+(`preset_values`), as before session 13. ``paper`` reproduces the
 reference paper's settings: alpha = 0.01, Lennard-Jones walls D = 5, p1 = 4, p2 = 2,
 r0 = dp - 0.1 mm, the sigma clip on, C_cv = 1.5, C_f = 0.3, plain XSPH and none of riada's
 additional time-step limits (C_lj = C_ac = 0). The paper's C_cv = 1.5 is unstable in
@@ -16,7 +18,7 @@ against the paper, not as a recommendation. A key the case sets itself always wi
 from __future__ import annotations
 
 PRESETS: dict[str, dict] = {
-    "riada": {"boundary": "dummy_adami2012", "density_filter": "delta_sph_fourtakas2019"},
+    "riada": {"boundary": "dummy_adami2012", "density_filter": "delta_sph_fourtakas2019", "xsph_continuity": True},
     "paper": {
         "alpha": 0.01,
         "beta": 0.0,
@@ -27,6 +29,7 @@ PRESETS: dict[str, dict] = {
         "density_filter": "sigma_clip",
         "xsph_eps": 0.5,
         "xsph_bounded": False,
+        "xsph_continuity": False,
         "C_cv": 1.5,
         "C_f": 0.3,
         "C_lj": 0.0,
