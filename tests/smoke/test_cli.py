@@ -47,7 +47,9 @@ def test_run_with_paper_models_and_report(tmp_path):
     r = cli("run", CASES / "dam_break_2d.toml", "--out", out, "--threads", "1", "--t-end", "0.6",
             "--set", "physics.dp=0.02", "--set", "physics.viscosity=alpha_vor",
             "--set", "physics.correction.kind=energy", "--set", "physics.correction.coef=0.2",
-            "--set", "output.probes=[{name = 'S1', at = [1.6, 0.01]}, {name = 'S2', at = [1.6, 0.1]}, "
+            # S1 1.5 dp above the floor: within dp/2 of a dummy wall the fluid keeps off the face
+            # (it packed onto it only under plain XSPH, docs/theory/xsph.md), and the probe reads dry there
+            "--set", "output.probes=[{name = 'S1', at = [1.6, 0.03]}, {name = 'S2', at = [1.6, 0.1]}, "
             "{name = 'W1', at = [1.6, 0.02], kind = 'wall', radius = 0.04}]")
     assert r.returncode == 0, r.stderr
     import pandas as pd
