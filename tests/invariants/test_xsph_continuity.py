@@ -3,12 +3,16 @@ move with, drho_a/dt = sum_b m (v^_a - v^_b) . grad_a W_ab with v^ = v + dv^ and
 correction of the previous gather; the lagged correction is state: saved with the run and
 put back, so that a resumed run continues bit for bit."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
 import riada
 from riada import PhysicsParams, Simulation
+
+CASES = Path(__file__).resolve().parents[2] / "cases"
 
 
 def cloud(dim, xsph_continuity):
@@ -83,3 +87,41 @@ def test_resume_continues_bit_for_bit():
     assert fa["steps"] == fb["steps"]
     for k in ("position", "velocity", "density", "xsph_correction"):
         assert np.array_equal(fa[k], fb[k]), k
+
+
+def fluid_fraction(sim, dp, dim=2):
+    """Median kernel sum phi = sum_b (m / rho0) W_ab over the particles with the most
+    neighbours (a full support): 1 for a fluid that keeps its volume (docs/theory/clumping.md)."""
+    f = sim.fields_by_id()
+    p = f["position"][:, :dim]
+    h = 1.3 * dp
+    i, j = cKDTree(p).query_pairs(2 * h, output_type="ndarray").T
+    i, j = np.concatenate([i, j]), np.concatenate([j, i])
+    w = riada._core.testing.kernel_w
+    s = np.full(len(p), w("wendland_c2", dim, np.array([0.0]), h)[0] * dp**dim)
+    np.add.at(s, i, dp**dim * w("wendland_c2", dim, np.linalg.norm(p[i] - p[j], axis=1), h))
+    count = np.bincount(i, minlength=len(p))
+    return float(np.median(s[count >= np.percentile(count, 75)]))
+
+
+def test_the_riada_preset_keeps_the_volume_that_plain_xsph_loses():
+    """4 s of the 2D dam break at dp 0.02 (riada preset, eps 0.5): with the density moved by the
+    XSPH velocity the fluid fraction stays within a few per cent of 1; with continuity moved by v
+    (the paper's XSPH) the particles pack (phi 1.19 at 4 s when this test was written)."""
+    dp = 0.02
+
+    def history(*overrides):
+        case = riada.load_case(CASES / "dam_break_2d.toml", [f"physics.dp={dp}", *overrides])
+        assert case.physics.xsph_eps == 0.5
+        sim = Simulation.from_case(case, threads=1)
+        out = []
+        for t in (1.0, 2.0, 3.0, 4.0):
+            sim.advance(t)
+            out.append(fluid_fraction(sim, dp))
+        return sim, out
+
+    sim, kept = history()
+    assert sim.params.xsph_continuity  # the preset's setting
+    _, plain = history("physics.xsph_continuity=false")
+    assert all(0.94 < phi < 1.04 for phi in kept), kept
+    assert plain[-1] > 1.10, plain
