@@ -41,7 +41,7 @@ def main() -> None:
 
     out = Path(sys.argv[1]) if len(sys.argv) > 1 else HERE / "calibration" / "fig11.png"
     df = calibrated_rows()
-    fig, ax = plt.subplots(1, 3, figsize=(15, 3.8))
+    fig, ax = plt.subplots(1, 3, figsize=(16, 7.5))
     for (H, kind, tank), g in df.groupby(["H", "kind", "tank"]):
         g = g.sort_values("dp")
         line = ax[0].errorbar(g["dp"], g["coef"], yerr=[g["coef"] - g["lo"], 0 * g["coef"]], fmt="o-", capsize=3,
@@ -81,7 +81,8 @@ def main() -> None:
     ax[2].set(xlabel="coefficient", ylabel="median impacts in 10 s", title="ensembles (ensemble.csv; bar: members' range)")
     for a in ax:
         a.grid(alpha=0.3, which="both")
-        a.legend(fontsize=7, loc="lower right" if a is ax[2] else "best")
+        # below the axes: the ensemble panel has a line per (H, dp, setting), which hid the data
+        a.legend(fontsize=6.5, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2, frameon=False)
     fig.tight_layout()
     fig.savefig(out, dpi=110)
     print(df[["H", "dp", "kind", "tank", "coef", "lo", "exact", "T", "dE_over_Epi"]].to_string(index=False))
