@@ -21,22 +21,13 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 import riada
-from riada import _core
 
 
 def packing(pos: np.ndarray, rho: np.ndarray, mass: float, dp: float, h: float, kernel: str,
             lo: np.ndarray, hi: np.ndarray, xbins: int = 0) -> dict:
     dim = pos.shape[1]
     tree = cKDTree(pos)
-    pairs = tree.query_pairs(2.0 * h, output_type="ndarray")
-    r = np.linalg.norm(pos[pairs[:, 0]] - pos[pairs[:, 1]], axis=1)
-    W = np.asarray(_core.testing.kernel_w(kernel, dim, r, h), dtype=float)
-    W0 = float(np.asarray(_core.testing.kernel_w(kernel, dim, np.zeros(1), h))[0])
-    vol = mass / rho
-    phi = vol * W0
-    np.add.at(phi, pairs[:, 0], vol[pairs[:, 1]] * W)
-    np.add.at(phi, pairs[:, 1], vol[pairs[:, 0]] * W)
-    count = np.bincount(pairs.ravel(), minlength=len(pos))
+    phi, count = riada.post.fluid_fraction(pos, rho, mass, h, kernel)
     g = np.arange(-int(2 * h / dp) - 1, int(2 * h / dp) + 2)
     lattice = np.stack(np.meshgrid(*[g] * dim), axis=-1).reshape(-1, dim) * dp
     full = int((np.linalg.norm(lattice, axis=1) < 2 * h).sum()) - 1  # neighbours of a lattice site

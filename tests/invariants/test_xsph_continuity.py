@@ -90,18 +90,11 @@ def test_resume_continues_bit_for_bit():
 
 
 def fluid_fraction(sim, dp, dim=2):
-    """Median kernel sum phi = sum_b (m / rho0) W_ab over the particles with the most
-    neighbours (a full support): 1 for a fluid that keeps its volume (docs/theory/clumping.md)."""
+    """Median phi = sum_b (m / rho_b) W_ab (riada.post.fluid_fraction) over the particles with the
+    most neighbours (a full support): 1 for a fluid that keeps its volume (docs/theory/clumping.md)."""
     f = sim.fields_by_id()
-    p = f["position"][:, :dim]
-    h = 1.3 * dp
-    i, j = cKDTree(p).query_pairs(2 * h, output_type="ndarray").T
-    i, j = np.concatenate([i, j]), np.concatenate([j, i])
-    w = riada._core.testing.kernel_w
-    s = np.full(len(p), w("wendland_c2", dim, np.array([0.0]), h)[0] * dp**dim)
-    np.add.at(s, i, dp**dim * w("wendland_c2", dim, np.linalg.norm(p[i] - p[j], axis=1), h))
-    count = np.bincount(i, minlength=len(p))
-    return float(np.median(s[count >= np.percentile(count, 75)]))
+    phi, count = riada.post.fluid_fraction(f["position"][:, :dim], f["density"], 1000.0 * dp**dim, 1.3 * dp)
+    return float(np.median(phi[count >= np.percentile(count, 75)]))
 
 
 def test_the_riada_preset_keeps_the_volume_that_plain_xsph_loses():
