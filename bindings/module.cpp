@@ -116,6 +116,7 @@ nb::object field_array(T* p, std::initializer_list<size_t> shape, nb::handle own
 template <int Dim, class Kernel, class Backend>
 void bind_solver(nb::module_& m, const char* name) {
   using S = riada::Solver<Dim, Kernel, Backend>;
+  constexpr size_t kNc = riada::physics::KernelCorrection<Dim>::ncomp;  // kernel_correction's packed B
   auto view2 = [](S& s, Real* p) {
     return field_array<Backend>(p, {static_cast<size_t>(Dim), static_cast<size_t>(s.n_fluid())}, nb::find(&s));
   };
@@ -152,9 +153,11 @@ void bind_solver(nb::module_& m, const char* name) {
             else if (field == "crossed_ever") put(s.crossed_ever(), n, std::uint8_t{});
             else if (field == "vorticity" && s.vorticity()) put(s.vorticity(), n, Real{});
             else if (field == "xsph_correction" && s.xsph_correction()) put(s.xsph_correction(), Dim * n, Real{});
+            else if (field == "kernel_correction" && s.kernel_correction()) put(s.kernel_correction(), kNc * n, Real{});
             else throw std::invalid_argument("set_field: no field '" + field + "' in this solver");
           },
-          "field"_a, "values"_a, "write a field (pos, vel, xsph_correction: (dim, n); rho, crossed_ever, vorticity: (n,)); call sync() after")
+          "field"_a, "values"_a, "write a field (pos, vel, xsph_correction: (dim, n); kernel_correction: (dim (dim + 1) / 2, n); rho, "
+          "crossed_ever, vorticity: (n,)); call sync() after")
       .def("step", &S::step, "n"_a, nb::call_guard<nb::gil_scoped_release>())
       .def("advance", &S::advance, "t_end"_a, "max_steps"_a, nb::call_guard<nb::gil_scoped_release>())
       .def("evaluate_rates", &S::evaluate_rates, nb::call_guard<nb::gil_scoped_release>())
@@ -196,6 +199,11 @@ void bind_solver(nb::module_& m, const char* name) {
         if (!s.xsph_correction()) return nb::none();
         return nb::cast(view2(s, s.xsph_correction()));
       }, "xsph_continuity: XSPH's correction dr/dt - v of the last gather, (dim, n); None otherwise")
+      .def("kernel_correction", [](S& s) -> nb::object {
+        if (!s.kernel_correction()) return nb::none();
+        return nb::cast(field_array<Backend>(s.kernel_correction(), {kNc, static_cast<size_t>(s.n_fluid())}, nb::find(&s)));
+      }, "kernel_correction: the lagged correction matrix B of each particle, packed symmetric "
+         "(2D xx, yy, xy; 3D xx, yy, zz, xy, xz, yz), (dim (dim + 1) / 2, n); None otherwise")
       .def_prop_ro("injected_energy", &S::injected_energy)
       .def("set_injected_energy", &S::set_injected_energy, "e"_a)
       .def_prop_ro("energy_bound", &S::energy_bound)

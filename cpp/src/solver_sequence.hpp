@@ -108,7 +108,7 @@ void Solver<Dim, Kernel, B>::ensure_buffers() {
   // du/dt: the compression work (paper, energy kinds) or the viscous heat (dissipation); the loss kind needs none
   fl_.ensure(p_.compute_dudt || (p_.correction_kind != CorrectionKind::none && p_.correction_kind != CorrectionKind::loss),
              p_.viscosity == Viscosity::alpha_vor,
-             p_.shifting_A > 0, p_.xsph_continuity);
+             p_.shifting_A > 0, p_.xsph_continuity, p_.kernel_correction);
 }
 
 template <int Dim, class Kernel, backend::Backend B>

@@ -73,6 +73,7 @@ void Solver<Dim, Kernel, B>::gather_rates(bool wall_check, bool shift, bool vort
   const bool alpha_vor = p_.viscosity == Viscosity::alpha_vor;
   if (!alpha_vor) f.fluid.alpha = nullptr;  // buffers kept from an earlier alpha_vor setting are stale
   if (p_.xsph_continuity) f.fluid.xc = fl_.xsc.data();
+  if (p_.kernel_correction) f.fluid.B = fl_.kgc.data();
   f.wall = ctx.wall;
   f.dummy = ctx.dummy;
   f.dummy_cell_start = ctx.dummy_cell_start;
@@ -82,7 +83,8 @@ void Solver<Dim, Kernel, B>::gather_rates(bool wall_check, bool shift, bool vort
   f.out = particles::RatesView<Dim>{fl_.drdt.data(), fl_.dvdt.data(), fl_.drho.data(), fl_.or_null(fl_.dudt),
                                     wall_check && (p_.C_lj > 0 || p_.C_ac > 0) ? fl_.omega2.data() : nullptr,
                                     shift ? fl_.gradc.data() : nullptr,
-                                    vort && alpha_vor ? fl_.or_null(fl_.vort) : nullptr, n};
+                                    vort && alpha_vor ? fl_.or_null(fl_.vort) : nullptr, n,
+                                    p_.kernel_correction ? fl_.kgcL.data() : nullptr};
   f.gravity = ctx.gravity;
   f.mass = ctx.mass;
   f.cs = Real(clk_.cs);
@@ -105,6 +107,9 @@ void Solver<Dim, Kernel, B>::gather_rates(bool wall_check, bool shift, bool vort
   Real *drdt = fl_.drdt.data(), *dvdt = fl_.dvdt.data(), *drho = fl_.drho.data();
   Real *dudt = fl_.or_null(fl_.dudt), *w = vort && alpha_vor ? fl_.or_null(fl_.vort) : nullptr;
   Real* xc = p_.xsph_continuity ? fl_.xsc.data() : nullptr;
+  // kernel_correction: B = L^-1 of this gather, for the next one (the identity for frozen particles)
+  Real* kgc = p_.kernel_correction ? fl_.kgc.data() : nullptr;
+  const Real* kgcL = p_.kernel_correction ? fl_.kgcL.data() : nullptr;
   const Real* vel = fl_.vel.data();
   std::uint8_t *behind = fl_.behind.data(), *ever = fl_.crossed_ever.data();
   const Index* id = fl_.id.data();
@@ -113,11 +118,20 @@ void Solver<Dim, Kernel, B>::gather_rates(bool wall_check, bool shift, bool vort
       if (wall_check && behind[i]) ever[id[i]] = 1;
       if (xc)
         for (int d = 0; d < Dim; ++d) xc[d * n + i] = drdt[d * n + i] - vel[d * n + i];
+      if (kgc) {
+        using KGC = physics::KernelCorrection<Dim>;
+        Real L[KGC::ncomp], Bi[KGC::ncomp];
+        for (int k = 0; k < KGC::ncomp; ++k) L[k] = kgcL[k * n + i];
+        KGC::inverse(L, Bi);
+        for (int k = 0; k < KGC::ncomp; ++k) kgc[k * n + i] = Bi[k];
+      }
       return;
     }
     for (int d = 0; d < Dim; ++d) drdt[d * n + i] = dvdt[d * n + i] = Real(0);
     if (xc)
       for (int d = 0; d < Dim; ++d) xc[d * n + i] = Real(0);
+    if (kgc)
+      for (int k = 0; k < physics::KernelCorrection<Dim>::ncomp; ++k) kgc[k * n + i] = k < Dim ? Real(1) : Real(0);
     drho[i] = Real(0);
     if (dudt) dudt[i] = Real(0);
     if (w) w[i] = Real(0);

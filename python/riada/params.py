@@ -123,6 +123,14 @@ class PhysicsParams(Model):
         "(v_ab + dv^_a - dv^_b) . grad W, dv^ = XSPH's correction of the previous gather (one stage behind), "
         "so the density records the XSPH motion and the fluid keeps its volume; False = the paper, continuity "
         "with the momentum velocity v (docs/theory/xsph.md)")
+    kernel_correction: bool = Field(
+        False, description="kernel-gradient correction of the pressure term (Bonet & Lok 1999, symmetric "
+        "form): momentum sums m (P_a B_a + P_b B_b) grad W and continuity m v_ab . B_a grad W, B_a the "
+        "inverse of the moment matrix sum_b V_b (r_b - r_a) (x) grad_a W_ab of the previous gather (one "
+        "stage behind; blended to I where the support is badly truncated), so that the discrete pressure "
+        "gradient is exact for a linear pressure and a column at rest balances gravity at rho0 g; the "
+        "viscosity and delta-SPH terms stay uncorrected. CPU: the direct pair walk only (slower); "
+        "False = the paper (docs/theory/kernel_correction.md)")
     gravity: tuple[float, ...] = Field((0.0, 0.0, -9.81), description="gravity vector (m/s^2), 2 or 3 components; in a case file the default follows dim")
     kernel: KernelName = Field("wendland_c2", description="smoothing kernel")
     boundary: Literal["lennard_jones", "dummy_adami2012", "mdbc_english2022"] = Field(

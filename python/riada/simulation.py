@@ -322,7 +322,9 @@ class Simulation:
                 "crossed_ever": np.array(s.crossed_ever()), **{key: getattr(s, prop) for key, prop, _, _ in _BOOKS},
                 **({"vorticity": np.array(s.vorticity()[order])} if s.vorticity() is not None else {}),
                 **({"xsph_correction": np.array(s.xsph_correction()[:, order].T)}
-                   if s.xsph_correction() is not None else {})}
+                   if s.xsph_correction() is not None else {}),
+                **({"kernel_correction": np.array(s.kernel_correction()[:, order].T)}
+                   if s.kernel_correction() is not None else {})}
 
     def set_state(self, state: dict) -> Diagnostics:
         """Put back a state from `get_state` (same particles, same parameters)."""
@@ -345,6 +347,8 @@ class Simulation:
             put("vorticity", np.asarray(state["vorticity"])[ids])
         if "xsph_correction" in state and s.xsph_correction() is not None:  # xsph_continuity's lagged state
             put("xsph_correction", np.asarray(state["xsph_correction"]).T[:, ids])
+        if "kernel_correction" in state and s.kernel_correction() is not None:  # kernel_correction's lagged B
+            put("kernel_correction", np.asarray(state["kernel_correction"]).T[:, ids])
         for key, _, setter, fresh in _BOOKS:  # an older checkpoint without one: a fresh run's (E0 from this state)
             getattr(s, setter)(float(state.get(key, fresh)))
         s.set_time(float(state["t"]))

@@ -70,6 +70,7 @@ class Solver {
   Real* dudt() { return fl_.or_null(fl_.dudt); }
   Real* vorticity() { return ++version_, fl_.or_null(fl_.vort); }  // alpha_vor state (lagged one stage)
   Real* xsph_correction() { return ++version_, fl_.or_null(fl_.xsc); }  // xsph_continuity state (lagged one stage)
+  Real* kernel_correction() { return ++version_, fl_.or_null(fl_.kgc); }  // kernel_correction's B (lagged one stage)
   double injected_energy() const { return clk_.delta_e; }
   void set_injected_energy(double e) { clk_.delta_e = e, ++version_; }
   // U_corr dissipation, bounded (ucorr.md): E0, the cap on E_kin + E_pot (NaN: taken from the

@@ -4,6 +4,9 @@
 //               (xsph_continuity: v_ab + dv^_a - dv^_b, with XSPH's correction dv^ of the
 //               previous gather, so that the density follows the motion dr/dt)
 //   dv_a/dt   = - sum_b m (P_a + P_b + Pi_ab) grad_a W_ab + g + sum_walls f_LJ
+//               (kernel_correction: P_a B_a + P_b B_b in place of P_a + P_b, and the
+//               continuity's grad_a W_ab read as B_a grad_a W_ab, B the lagged inverse of the
+//               moment matrix L summed here too: physics/kernel_correction.hpp)
 //   (with dummy walls, b runs over the dummies within 2h too, in continuity and momentum)
 //               [- damping v_a: dynamic relaxation, used only to settle a fluid at rest]
 //   dr_a/dt   = v_a + eps sum_b (m / rhobar_ab) v_ba W_ab                (XSPH)
@@ -38,6 +41,7 @@
 #include "riada/particles/fields.hpp"
 #include "riada/physics/alpha_vor.hpp"
 #include "riada/physics/density.hpp"
+#include "riada/physics/kernel_correction.hpp"
 #include "riada/physics/momentum.hpp"
 #include "riada/physics/shifting.hpp"
 #include "riada/physics/tensile.hpp"
@@ -59,12 +63,14 @@ struct Features {
   bool delta;   // delta-SPH diffusion
   bool extras;  // tensile, shifting or the viscous heating may be on
   bool xcont;   // continuity with the XSPH velocity (xsph_continuity)
+  bool kgc = false;  // kernel-gradient correction (kernel_correction; the direct walk only)
 };
 
 // The same, fixed at compile time (the CPU path instantiates one loop per set).
 template <bool Alpha, bool Vort, bool Delta, bool Extras, bool XCont>
 struct StaticFeatures {
   static constexpr bool alpha = Alpha, vort = Vort, delta = Delta, extras = Extras, xcont = XCont;
+  static constexpr bool kgc = false;  // the CPU vector loops carry no kernel correction
 };
 
 // Everything summed over the neighbours b of a; one pair's share has the same form.
@@ -73,11 +79,13 @@ struct PairSums {
   Real cont = Real(0), diff = Real(0), xs_S = Real(0), divr = Real(0), heat = Real(0);
   Real acc[3] = {}, xs[3] = {}, D[3] = {}, gradc[3] = {};
   Real curl[3] = {};
+  Real L[6] = {};  // kernel_correction's moment matrix (packed; the direct walk only)
   RIADA_HD PairSums& operator+=(const PairSums& o) {
     cont += o.cont, diff += o.diff, xs_S += o.xs_S, divr += o.divr, heat += o.heat;
     for (int d = 0; d < 3; ++d) {
       acc[d] += o.acc[d], xs[d] += o.xs[d], D[d] += o.D[d], gradc[d] += o.gradc[d], curl[d] += o.curl[d];
     }
+    for (int k = 0; k < 6; ++k) L[k] += o.L[k];
     return *this;
   }
 };
@@ -85,6 +93,7 @@ struct PairSums {
 template <int Dim, class Kernel, class Walk = neighbors::DirectWalk>
 struct FluidRates {
   static constexpr int dim = Dim;
+  using KGC = physics::KernelCorrection<Dim>;
   Kernel kernel;
   physics::Monaghan1994 visc;
   physics::XSPH xsph;
@@ -119,7 +128,7 @@ struct FluidRates {
   RIADA_HD Features features() const {
     return Features{fluid.alpha != nullptr, out.vort != nullptr, use_delta,
                     tensile.eps > Real(0) || out.gradc != nullptr || (dudt_heat && out.dudt != nullptr),
-                    fluid.xc != nullptr};
+                    fluid.xc != nullptr, fluid.B != nullptr};
   }
 
   // State of particle a that every one of its pairs reads.
@@ -128,10 +137,16 @@ struct FluidRates {
     Real rho, P, alpha;
     Index a;
     Vec<Dim> xc;  // XSPH's lagged correction (zero without xsph_continuity)
+    Real B[KGC::ncomp];  // kernel_correction's lagged B_a (the identity without it)
   };
   RIADA_HD Self self(Index a) const {
-    return Self{fluid.r(a), fluid.v(a), fluid.rho[a], fluid.prho2[a], fluid.alpha ? fluid.alpha[a] : alpha, a,
-                fluid.xc ? particles::load<Dim>(fluid.xc, fluid.n, a) : Vec<Dim>::zero()};
+    Self A{fluid.r(a), fluid.v(a), fluid.rho[a], fluid.prho2[a], fluid.alpha ? fluid.alpha[a] : alpha, a,
+           fluid.xc ? particles::load<Dim>(fluid.xc, fluid.n, a) : Vec<Dim>::zero(), {}};
+    if (fluid.B)
+      for (int k = 0; k < KGC::ncomp; ++k) A.B[k] = fluid.B[static_cast<std::size_t>(k) * fluid.n + a];
+    else
+      KGC::identity(A.B);
+    return A;
   }
 
   // One pointer per field component, indexed by a plain int: the vector loop then
@@ -140,6 +155,7 @@ struct FluidRates {
     const Real* r[Dim];
     const Real* v[Dim];
     const Real* xc[Dim];  // null without xsph_continuity
+    const Real* B[KGC::ncomp];  // null without kernel_correction
     const Real *rho, *P, *alpha;
   };
   RIADA_HD Cols cols() const {
@@ -149,6 +165,7 @@ struct FluidRates {
       C.v[d] = fluid.vel + static_cast<std::size_t>(d) * fluid.n;
       C.xc[d] = fluid.xc ? fluid.xc + static_cast<std::size_t>(d) * fluid.n : nullptr;
     }
+    for (int k = 0; k < KGC::ncomp; ++k) C.B[k] = fluid.B ? fluid.B + static_cast<std::size_t>(k) * fluid.n : nullptr;
     C.rho = fluid.rho, C.P = fluid.prho2, C.alpha = fluid.alpha;
     return C;
   }
@@ -190,6 +207,18 @@ struct FluidRates {
       t.acc[d] = fp * rab[d];
       t.xs[d] = -xw * vab[d];  // v_ba = -v_ab
       t.D[d] = mF * rab[d];
+    }
+    if (feat.kgc) {  // B_a grad_a W_ab in continuity, P_a B_a + P_b B_b in the pressure term
+      Real Bb[KGC::ncomp];
+      for (int k = 0; k < KGC::ncomp; ++k) Bb[k] = C.B[k][b];
+      const Vec<Dim> Ba_r = KGC::apply(A.B, rab), Bb_r = KGC::apply(Bb, rab);
+      Vec<Dim> vh = vab;
+      if (feat.xcont)
+        for (int d = 0; d < Dim; ++d) vh[d] += A.xc[d] - C.xc[d][b];
+      t.cont = mF * dot(vh, Ba_r);
+      const Real fv = physics::momentum_pair(mF, Real(0), Real(0), R, pi);  // Pi (and R) uncorrected
+      for (int d = 0; d < Dim; ++d) t.acc[d] = -mF * (A.P * Ba_r[d] + P_b * Bb_r[d]) + fv * rab[d];
+      KGC::add_outer(t.L, -(mass / rho_b) * F, rab);
     }
     if (feat.vort) {
       physics::CurlSum<Dim> curl;
@@ -234,6 +263,14 @@ struct FluidRates {
     if (feat.delta) t.diff = delta.term<Dim>(A.rho, rho_b, rab, r2 * F, r2, mass / rho_b);
     if (feat.extras) t.heat = pi * mF * vr;  // the whole pair's Pi work: the static wall takes none
     for (int d = 0; d < Dim; ++d) t.acc[d] = fp * rab[d], t.D[d] = mF * rab[d];
+    if (feat.kgc) {  // a's B on both sides: the fixed dummy has no B of its own
+      const Vec<Dim> Ba_r = KGC::apply(A.B, rab);
+      t.cont = mF * dot(feat.xcont ? A.v + A.xc : A.v, Ba_r);
+      const Real P_w = physics::p_over_rho2(dummy_p[b], rho_b);
+      const Real fv = physics::momentum_pair(mF, Real(0), Real(0), Real(0), pi);
+      for (int d = 0; d < Dim; ++d) t.acc[d] = -mF * (A.P + P_w) * Ba_r[d] + fv * rab[d];
+      KGC::add_outer(t.L, -(mass / rho_b) * F, rab);
+    }
     return t;
   }
 
@@ -292,6 +329,8 @@ struct FluidRates {
     particles::store<Dim>(out.dvdt, out.n, a, acc);
     particles::store<Dim>(out.drdt, out.n, a, A.v + xs * xsph.scale(s.xs_S));
     out.drho[a] = s.cont + s.diff;
+    if (out.L)
+      for (int k = 0; k < KGC::ncomp; ++k) out.L[static_cast<std::size_t>(k) * out.n + a] = s.L[k];
     if (out.dudt) out.dudt[a] = dudt_heat ? s.heat : A.P * s.cont;
     if (out.vort) out.vort[a] = sqrt(s.curl[0] * s.curl[0] + s.curl[1] * s.curl[1] + s.curl[2] * s.curl[2]);
     if (out.gradc) {

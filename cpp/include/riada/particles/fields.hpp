@@ -33,6 +33,9 @@ struct FluidView {
   // XSPH's correction dv^ = dr/dt - v of the previous gather (Dim blocks), which
   // continuity adds to v (xsph_continuity); nullptr: continuity with v
   const Real* xc = nullptr;
+  // kernel_correction: the lagged correction matrix B of each particle (packed symmetric,
+  // physics/kernel_correction.hpp, ncomp blocks); nullptr: uncorrected pressure term
+  const Real* B = nullptr;
   RIADA_HD Vec<Dim> r(Index i) const { return load<Dim>(pos, n, i); }
   RIADA_HD Vec<Dim> v(Index i) const { return load<Dim>(vel, n, i); }
 };
@@ -76,6 +79,7 @@ struct RatesView {
   Real* gradc;  // shifting: the grad C the shift uses (Dim blocks); nullptr: not wanted
   Real* vort;   // alpha_vor: vorticity magnitude (1/s); nullptr: not wanted
   Index n;
+  Real* L = nullptr;  // kernel_correction: the moment matrix L_a of this gather (packed); nullptr: not wanted
 };
 
 }  // namespace riada::particles

@@ -10,6 +10,7 @@
 #include "riada/config.hpp"
 #include "riada/neighbors/cell_grid.hpp"
 #include "riada/particles/fields.hpp"
+#include "riada/physics/kernel_correction.hpp"
 
 namespace riada::solver {
 
@@ -37,6 +38,7 @@ struct FluidStore {
   Buf<Real> drdt, dvdt, drho, dudt, prho2, omega2, gradc;  // rates, p/rho^2, dt and shifting terms
   Buf<Real> vort, alpha;  // alpha_vor: vorticity (state, lagged) and this stage's alpha
   Buf<Real> xsc;          // xsph_continuity: XSPH's correction dr/dt - v of the last gather (state, lagged)
+  Buf<Real> kgc, kgcL;    // kernel_correction: B of the last gather (state, lagged) and this gather's L
   Buf<Index> id, key, perm, slot, cell_start;
   Buf<std::uint8_t> behind;        // by sorted index, set by the wall-side check
   Buf<std::uint8_t> crossed_ever;  // by particle id
@@ -74,7 +76,7 @@ struct FluidStore {
   }
 
   // allocated when a model first needs them; vorticity starts at 0 (a fluid at rest)
-  void ensure(bool want_dudt, bool want_alpha_vor, bool want_shift, bool want_xsc) {
+  void ensure(bool want_dudt, bool want_alpha_vor, bool want_shift, bool want_xsc, bool want_kgc) {
     if (want_dudt && dudt.empty()) dudt.assign(n, Real(0));
     if (want_alpha_vor && vort.empty()) {
       vort.assign(n, Real(0));
@@ -82,6 +84,13 @@ struct FluidStore {
     }
     if (want_shift && gradc.empty()) gradc.resize(pos.size());
     if (want_xsc && xsc.empty()) xsc.assign(pos.size(), Real(0));  // the first gather: continuity with v
+    if (want_kgc && kgc.empty()) {  // the first gather: B = I (uncorrected)
+      constexpr int nc = physics::KernelCorrection<Dim>::ncomp;
+      kgc.assign(static_cast<std::size_t>(nc) * n, Real(0));
+      kgcL.resize(static_cast<std::size_t>(nc) * n);
+      Real* b = kgc.data();
+      B::parallel_for(static_cast<std::int64_t>(Dim) * n, RIADA_LAMBDA(std::int64_t i) { b[i] = Real(1); });
+    }
   }
 
   void sort(const neighbors::CellGrid<Dim>& grid) {
@@ -104,6 +113,7 @@ struct FluidStore {
     permute<B>(id, pm, n, slot.data());
     permute<B>(vort, pm, n, tmp);
     permute<B>(xsc, pm, n, tmp);
+    permute<B>(kgc, pm, n, tmp);  // kgcL is dead at a sort (consumed right after its gather)
     n_active = B::load(cell_start.data(), grid.ncells);  // the out-of-box bin starts here
   }
 
@@ -130,7 +140,7 @@ struct FluidStore {
   std::size_t bytes() const {
     auto b = [](const auto& v) { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
     return b(pos) + b(vel) + b(rho) + b(pos0) + b(vel0) + b(rho0) + b(drdt) + b(dvdt) + b(drho) + b(dudt) +
-           b(prho2) + b(omega2) + b(gradc) + b(vort) + b(alpha) + b(xsc) + b(id) + b(key) + b(perm) + b(slot) +
+           b(prho2) + b(omega2) + b(gradc) + b(vort) + b(alpha) + b(xsc) + b(kgc) + b(kgcL) + b(id) + b(key) + b(perm) + b(slot) +
            b(cell_start) + b(behind) + b(crossed_ever);
   }
 };

@@ -145,7 +145,9 @@ void run_gather(const R& f, Index n, GatherWalk walk) {
     return;
   }
   const interactions::Features ft = f.features();
-  if (ft.alpha != ft.vort) {  // alpha_vor sets both; no loop is compiled for one without the other
+  // alpha_vor sets both alpha and vort, and no loop is compiled for one without the other;
+  // kernel_correction has no vector loop (an option under evaluation: the direct walk)
+  if (ft.alpha != ft.vort || ft.kgc) {
     Exec::parallel_for_dynamic(n, [&](std::int64_t a) { f(static_cast<Index>(a)); });
     return;
   }
