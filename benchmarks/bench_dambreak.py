@@ -10,6 +10,7 @@ fluid particle; writes the same as JSON. Numbers, not a pass/fail test.
     python benchmarks/bench_dambreak.py --model basic       # without alpha_vor and U_corr
     python benchmarks/bench_dambreak.py --model riada       # dummy walls + delta-SPH
     python benchmarks/bench_dambreak.py --model riada_xcont # the same + xsph_continuity
+    python benchmarks/bench_dambreak.py --model riada_xcont_kgc  # + kernel_correction
 
 The default model is the one the performance issue measures: the engine's defaults
 (PhysicsParams: Lennard-Jones walls and the sigma clip, the riada preset of sessions
@@ -71,6 +72,8 @@ MODELS = {
     "riada_xcont": {"boundary": "dummy_adami2012", "density_filter": "delta_sph_fourtakas2019",
                     "xsph_continuity": True},
 }
+# ... and with the kernel-gradient correction (docs/theory/kernel_correction.md: the direct walk)
+MODELS["riada_xcont_kgc"] = {**MODELS["riada_xcont"], "kernel_correction": True}
 
 
 def measure(dp: float, threads: list[int], repeat: int, t_start: float, t_span: float,

@@ -34,6 +34,16 @@ CASES = {
     "alpha_vor+dissipation+fourtakas+xsph_continuity": {"viscosity": "alpha_vor", "xsph_continuity": True,
                                                         "density_filter": "delta_sph_fourtakas2019",
                                                         "correction": {"kind": "dissipation", "coef": 0.5}},
+    # the kernel-gradient correction (its lagged B): the vector loops are compiled for delta-SPH
+    # without alpha_vor (with and without xsph_continuity and an extra); other sets take the direct walk
+    "dummy_walls+fourtakas+kernel_correction": {"boundary": "dummy_adami2012", "kernel_correction": True,
+                                                "density_filter": "delta_sph_fourtakas2019"},
+    "dummy_walls+fourtakas+xsph_continuity+kernel_correction": {
+        "boundary": "dummy_adami2012", "density_filter": "delta_sph_fourtakas2019", "xsph_continuity": True,
+        "kernel_correction": True},
+    "fourtakas+dissipation+xsph_continuity+kernel_correction": {
+        "density_filter": "delta_sph_fourtakas2019", "xsph_continuity": True, "kernel_correction": True,
+        "correction": {"kind": "dissipation", "coef": 0.5}},
 }
 
 
@@ -75,6 +85,8 @@ def rates(sim, direct):
         out["vorticity"] = np.array(s.vorticity(), dtype=np.float64)
     if s.dudt() is not None:  # U_corr's du/dt: eq. 17, or the viscous heating (kind dissipation)
         out["dudt"] = np.array(s.dudt(), dtype=np.float64)
+    if s.kernel_correction() is not None:  # B from this gather's L
+        out["kernel_correction"] = np.array(s.kernel_correction(), dtype=np.float64)
     s._set_direct_gather(False)
     return out
 
@@ -83,8 +95,8 @@ def rates(sim, direct):
 @pytest.mark.parametrize("case", sorted(CASES))
 def test_vector_gather_equals_direct_walk(flowing_state, dim, case):
     sim = flowing(flowing_state, dim, **CASES[case])
-    # alpha_vor (xsph_continuity): each evaluation takes alpha (XSPH's correction) from the
-    # one before, so one evaluation first makes both walks see those of this state
+    # alpha_vor (xsph_continuity, kernel_correction): each evaluation takes alpha (XSPH's
+    # correction, B) from the one before, so one evaluation first makes both walks see those of this state
     rates(sim, True)
     ref, vec = rates(sim, True), rates(sim, False)
     assert ref.keys() == vec.keys()

@@ -63,14 +63,13 @@ struct Features {
   bool delta;   // delta-SPH diffusion
   bool extras;  // tensile, shifting or the viscous heating may be on
   bool xcont;   // continuity with the XSPH velocity (xsph_continuity)
-  bool kgc = false;  // kernel-gradient correction (kernel_correction; the direct walk only)
+  bool kgc = false;  // kernel-gradient correction (kernel_correction)
 };
 
 // The same, fixed at compile time (the CPU path instantiates one loop per set).
-template <bool Alpha, bool Vort, bool Delta, bool Extras, bool XCont>
+template <bool Alpha, bool Vort, bool Delta, bool Extras, bool XCont, bool KGC = false>
 struct StaticFeatures {
-  static constexpr bool alpha = Alpha, vort = Vort, delta = Delta, extras = Extras, xcont = XCont;
-  static constexpr bool kgc = false;  // the CPU vector loops carry no kernel correction
+  static constexpr bool alpha = Alpha, vort = Vort, delta = Delta, extras = Extras, xcont = XCont, kgc = KGC;
 };
 
 // Everything summed over the neighbours b of a; one pair's share has the same form.
@@ -79,7 +78,7 @@ struct PairSums {
   Real cont = Real(0), diff = Real(0), xs_S = Real(0), divr = Real(0), heat = Real(0);
   Real acc[3] = {}, xs[3] = {}, D[3] = {}, gradc[3] = {};
   Real curl[3] = {};
-  Real L[6] = {};  // kernel_correction's moment matrix (packed; the direct walk only)
+  Real L[6] = {};  // kernel_correction's moment matrix (packed)
   RIADA_HD PairSums& operator+=(const PairSums& o) {
     cont += o.cont, diff += o.diff, xs_S += o.xs_S, divr += o.divr, heat += o.heat;
     for (int d = 0; d < 3; ++d) {

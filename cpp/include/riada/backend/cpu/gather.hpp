@@ -46,15 +46,18 @@ template <class Feat, class R>
 void add_dummy_hits(const R& f0, const typename R::Self& A, const Index* hit, int nh, const Feat& feat,
                     interactions::PairSums& s) {
   Real cont = 0, diff = 0, heat = 0, a0 = 0, a1 = 0, a2 = 0, D0 = 0, D1 = 0, D2 = 0;
+  Real L0 = 0, L1 = 0, L2 = 0, L3 = 0, L4 = 0, L5 = 0;
   const R f = f0;  // local copies, as in add_hits
   const typename R::Self Al = A;
-#pragma omp simd reduction(+ : cont, diff, heat, a0, a1, a2, D0, D1, D2)
+#pragma omp simd reduction(+ : cont, diff, heat, a0, a1, a2, D0, D1, D2, L0, L1, L2, L3, L4, L5)
   for (int k = 0; k < nh; ++k) {
     const interactions::PairSums t = f.dummy_pair(Al, hit[k], feat);
     cont += t.cont, a0 += t.acc[0], a1 += t.acc[1], a2 += t.acc[2], D0 += t.D[0], D1 += t.D[1], D2 += t.D[2];
     if (feat.delta) diff += t.diff;
     if (feat.extras) heat += t.heat;
+    if (feat.kgc) L0 += t.L[0], L1 += t.L[1], L2 += t.L[2], L3 += t.L[3], L4 += t.L[4], L5 += t.L[5];
   }
+  s.L[0] += L0, s.L[1] += L1, s.L[2] += L2, s.L[3] += L3, s.L[4] += L4, s.L[5] += L5;
   s.cont += cont;
   s.diff += diff;
   s.heat += heat;
@@ -68,12 +71,14 @@ void add_hits(const R& f0, const typename R::Self& A, const Index* hit, int nh, 
   Real cont = 0, diff = 0, xs_S = 0, divr = 0, heat = 0;
   Real a0 = 0, a1 = 0, a2 = 0, x0 = 0, x1 = 0, x2 = 0, D0 = 0, D1 = 0, D2 = 0;
   Real g0 = 0, g1 = 0, g2 = 0, c0 = 0, c1 = 0, c2 = 0;
+  Real L0 = 0, L1 = 0, L2 = 0, L3 = 0, L4 = 0, L5 = 0;  // kernel_correction's moment matrix
   // Local copies: the vector loop keeps its lane sums in memory, and reads through
   // `f0` or `A` could alias them, which stops GCC from vectorizing at all.
   const R f = f0;
   const typename R::Self Al = A;
   const typename R::Cols C = f.cols();
-#pragma omp simd reduction(+ : cont, diff, xs_S, divr, heat, a0, a1, a2, x0, x1, x2, D0, D1, D2, g0, g1, g2, c0, c1, c2)
+#pragma omp simd reduction(+ : cont, diff, xs_S, divr, heat, a0, a1, a2, x0, x1, x2, D0, D1, D2, g0, g1, g2, c0, c1, c2, \
+                                L0, L1, L2, L3, L4, L5)
   for (int k = 0; k < nh; ++k) {
     const interactions::PairSums t = f.pair(Al, C, static_cast<int>(hit[k]), feat);
     cont += t.cont, diff += t.diff, xs_S += t.xs_S, divr += t.divr;
@@ -83,6 +88,7 @@ void add_hits(const R& f0, const typename R::Self& A, const Index* hit, int nh, 
     D0 += t.D[0], D1 += t.D[1], D2 += t.D[2];
     g0 += t.gradc[0], g1 += t.gradc[1], g2 += t.gradc[2];
     c0 += t.curl[0], c1 += t.curl[1], c2 += t.curl[2];
+    if (feat.kgc) L0 += t.L[0], L1 += t.L[1], L2 += t.L[2], L3 += t.L[3], L4 += t.L[4], L5 += t.L[5];
   }
   interactions::PairSums p;
   p.cont = cont, p.diff = diff, p.xs_S = xs_S, p.divr = divr, p.heat = heat;
@@ -91,6 +97,7 @@ void add_hits(const R& f0, const typename R::Self& A, const Index* hit, int nh, 
   p.D[0] = D0, p.D[1] = D1, p.D[2] = D2;
   p.gradc[0] = g0, p.gradc[1] = g1, p.gradc[2] = g2;
   p.curl[0] = c0, p.curl[1] = c1, p.curl[2] = c2;
+  p.L[0] = L0, p.L[1] = L1, p.L[2] = L2, p.L[3] = L3, p.L[4] = L4, p.L[5] = L5;
   s += p;
 }
 
@@ -146,19 +153,27 @@ void run_gather(const R& f, Index n, GatherWalk walk) {
   }
   const interactions::Features ft = f.features();
   // alpha_vor sets both alpha and vort, and no loop is compiled for one without the other;
-  // kernel_correction has no vector loop (an option under evaluation: the direct walk)
-  if (ft.alpha != ft.vort || ft.kgc) {
+  // kernel_correction's loops are compiled for the riada preset's set only (delta-SPH on,
+  // no alpha_vor): the rest take the direct walk
+  if (ft.alpha != ft.vort || (ft.kgc && (ft.alpha || !ft.delta))) {
     Exec::parallel_for_dynamic(n, [&](std::int64_t a) { f(static_cast<Index>(a)); });
     return;
   }
-  auto go = [&]<bool AV, bool D, bool X, bool XC>() {
+  auto go = [&]<bool AV, bool D, bool X, bool XC, bool KC>() {
     Exec::parallel_for_dynamic(n, [&](std::int64_t a) {
-      vector_gather<interactions::StaticFeatures<AV, AV, D, X, XC>>(f, static_cast<Index>(a));
+      vector_gather<interactions::StaticFeatures<AV, AV, D, X, XC, KC>>(f, static_cast<Index>(a));
     });
   };
+  if (ft.kgc) {  // 4 more instantiations per solver variant
+    auto go_k = [&]<bool X>() {
+      ft.xcont ? go.template operator()<false, true, X, true, true>() : go.template operator()<false, true, X, false, true>();
+    };
+    ft.extras ? go_k.template operator()<true>() : go_k.template operator()<false>();
+    return;
+  }
   // one loop per set of flags: 16 instantiations per solver variant
   auto go_x = [&]<bool AV, bool D, bool X>() {
-    ft.xcont ? go.template operator()<AV, D, X, true>() : go.template operator()<AV, D, X, false>();
+    ft.xcont ? go.template operator()<AV, D, X, true, false>() : go.template operator()<AV, D, X, false, false>();
   };
   auto go_e = [&]<bool AV, bool D>() {
     ft.extras ? go_x.template operator()<AV, D, true>() : go_x.template operator()<AV, D, false>();
