@@ -33,6 +33,8 @@ COMBOS |= {f"dummy_fourtakas_xsph{tag}": [*COMBOS["dummy_fourtakas"], f"physics.
 COMBOS |= {"dummy_fourtakas_xcont": [*COMBOS["dummy_fourtakas"], "physics.xsph_continuity=true"]}
 # ... and with particle shifting too (Lind et al. 2012, A = 2; docs/theory/shifting.md)
 COMBOS |= {"dummy_fourtakas_xcont_shift": [*COMBOS["dummy_fourtakas_xcont"], "physics.shifting_A=2.0"]}
+# ... and with the kernel-gradient correction (session 23; docs/theory/kernel_correction.md)
+COMBOS |= {"dummy_fourtakas_xcont_kgc": [*COMBOS["dummy_fourtakas_xcont"], "physics.kernel_correction=true"]}
 CHECKS = [  # (label, folder, extra overrides, env)
     ("martin_moyce", "front_martin_moyce", [], {}),
     ("h300_dp0.02", "lobovsky_h300_first_impact", ["physics.dp=0.02"], {}),

@@ -110,6 +110,7 @@ void Solver<Dim, Kernel, B>::gather_rates(bool wall_check, bool shift, bool vort
   // kernel_correction: B = L^-1 of this gather, for the next one (the identity for frozen particles)
   Real* kgc = p_.kernel_correction ? fl_.kgc.data() : nullptr;
   const Real* kgcL = p_.kernel_correction ? fl_.kgcL.data() : nullptr;
+  const Real kgc_lo = Real(p_.kernel_correction_lo), kgc_hi = Real(p_.kernel_correction_hi);
   const Real* vel = fl_.vel.data();
   std::uint8_t *behind = fl_.behind.data(), *ever = fl_.crossed_ever.data();
   const Index* id = fl_.id.data();
@@ -122,7 +123,7 @@ void Solver<Dim, Kernel, B>::gather_rates(bool wall_check, bool shift, bool vort
         using KGC = physics::KernelCorrection<Dim>;
         Real L[KGC::ncomp], Bi[KGC::ncomp];
         for (int k = 0; k < KGC::ncomp; ++k) L[k] = kgcL[k * n + i];
-        KGC::inverse(L, Bi);
+        KGC::inverse(L, Bi, kgc_lo, kgc_hi);
         for (int k = 0; k < KGC::ncomp; ++k) kgc[k * n + i] = Bi[k];
       }
       return;

@@ -131,6 +131,12 @@ class PhysicsParams(Model):
         "gradient is exact for a linear pressure and a column at rest balances gravity at rho0 g; the "
         "viscosity and delta-SPH terms stay uncorrected. CPU: the direct pair walk only (slower); "
         "False = the paper (docs/theory/kernel_correction.md)")
+    kernel_correction_lo: float = Field(
+        0.8, ge=0, le=1, description="kernel_correction's blend toward the uncorrected gradient where the support is "
+        "truncated: with g = det(L)^(1/dim), the geometric mean of the moment matrix's eigenvalues (0.974 "
+        "inside the fluid at h = 1.3 dp, about 0.49 on a flat free surface), B = I for g <= lo")
+    kernel_correction_hi: float = Field(
+        0.95, ge=0, le=1, description="... and B = L^-1 for g >= hi, linear in between (hi > lo)")
     gravity: tuple[float, ...] = Field((0.0, 0.0, -9.81), description="gravity vector (m/s^2), 2 or 3 components; in a case file the default follows dim")
     kernel: KernelName = Field("wendland_c2", description="smoothing kernel")
     boundary: Literal["lennard_jones", "dummy_adami2012", "mdbc_english2022"] = Field(
@@ -215,6 +221,9 @@ class PhysicsParams(Model):
                 "t = 1.1 s). Use density_filter = 'delta_sph_fourtakas2019' (or 'delta_sph_molteni2009', 'none') with dummy walls, "
                 "or boundary = 'lennard_jones' to keep the clip (the riada preset's walls are dummies) "
                 "(docs/theory/walls.md)")
+        if self.kernel_correction_hi <= self.kernel_correction_lo:
+            raise ValueError(f"kernel_correction_hi ({self.kernel_correction_hi}) must exceed kernel_correction_lo "
+                             f"({self.kernel_correction_lo}): B blends from I at lo to L^-1 at hi")
         r0 = self.resolved_lj_r0
         if r0 <= 0 or r0 > 2 * self.h:
             raise ValueError(f"lj_r0 = {r0} m must lie in (0, 2h = {2 * self.h} m]")

@@ -65,10 +65,12 @@ def reference(pos, vel, rho, P, B, dim):
     return L, drho, acc
 
 
-def blended_inverse(L):
-    """B = s L^-1 + (1 - s) I, s = clamp((det L - 0.25) / 0.25, 0, 1) (physics/kernel_correction.hpp)."""
+def blended_inverse(L, lo=0.8, hi=0.95):
+    """B = s L^-1 + (1 - s) I, s = clamp((g - lo) / (hi - lo), 0, 1), g = det(L)^(1/dim)
+    (physics/kernel_correction.hpp; lo, hi the defaults of physics.kernel_correction_lo, _hi)."""
     dim = L.shape[1]
-    s = np.clip((np.linalg.det(L) - 0.25) / 0.25, 0.0, 1.0)[:, None, None]
+    g = np.linalg.det(L) ** (1 / dim)
+    s = np.clip((g - lo) / (hi - lo), 0.0, 1.0)[:, None, None]
     return s * np.linalg.inv(L) + (1 - s) * np.eye(dim)
 
 
@@ -90,8 +92,8 @@ def test_rates_and_B_match_numpy(dim):
     B = unpack(r(s.kernel_correction).T, dim)
     want = blended_inverse(L)
     assert np.abs(B - want).max() < 1e-4 * np.abs(want).max()
-    det = np.linalg.det(L)
-    assert (det >= 0.5).mean() > 0.2 and (det < 0.5).any()  # both the corrected core and the blended rim are tested
+    g = np.linalg.det(L) ** (1 / dim)
+    assert (g >= 0.95).mean() > 0.1 and ((g > 0.8) & (g < 0.95)).mean() > 0.1  # the corrected core, the blended rim
     s.evaluate_rates()  # the same state, now with B
     _, drho1, acc1 = reference(pos, vel, rho, P, B, dim)
     assert np.abs(r(s.drho) - drho1).max() < 1e-4 * np.abs(drho1).max()

@@ -7,9 +7,12 @@
 // On a regular lattice at h = 1.3 dp, L = 0.974 I (Wendland C2): the uncorrected gradient of
 // a hydrostatic pressure is 2.6 % short, and a column at rest steepens its profile to
 // balance gravity (validation/hydrostatic/SOURCE.md, session 21).
-// Where the support is badly truncated (a splash, a thin sheet) L is near singular; B is
-// blended toward I there: full correction for det L >= kDetFull, none for det L <= kDetNone
-// (a particle on a flat free surface has det L about 0.5).
+// Where the support is badly truncated (a splash, a thin sheet, a free surface) L is near
+// singular; B is blended toward I there, on g = det(L)^(1/Dim), the geometric mean of L's
+// eigenvalues (0.974 inside, about 0.49 on a flat free surface in 2D and 3D alike): none for
+// g <= lo, full for g >= hi (physics.kernel_correction_lo, _hi: 0.8, 0.95, so that only the
+// fluid with a nearly full support is corrected; the near-surface layer spoils the H300
+// sensor-2 plateau otherwise, docs/theory/kernel_correction.md).
 #pragma once
 
 #include "riada/config.hpp"
@@ -19,7 +22,6 @@ namespace riada::physics {
 template <int Dim>
 struct KernelCorrection {
   static constexpr int ncomp = Dim * (Dim + 1) / 2;
-  static constexpr Real kDetNone = Real(0.25), kDetFull = Real(0.5);
 
   // M r for a packed symmetric M
   RIADA_HD static Vec<Dim> apply(const Real* M, const Vec<Dim>& r) {
@@ -54,8 +56,8 @@ struct KernelCorrection {
     for (int k = 0; k < ncomp; ++k) B[k] = k < Dim ? Real(1) : Real(0);
   }
 
-  // B = s L^-1 + (1 - s) I, s = clamp((det L - kDetNone) / (kDetFull - kDetNone), 0, 1)
-  RIADA_HD static void inverse(const Real* L, Real* B) {
+  // B = s L^-1 + (1 - s) I, s = clamp((g - lo) / (hi - lo), 0, 1), g = det(L)^(1/Dim)
+  RIADA_HD static void inverse(const Real* L, Real* B, Real lo, Real hi) {
     Real inv[ncomp];
     Real det;
     if constexpr (Dim == 2) {
@@ -70,7 +72,8 @@ struct KernelCorrection {
       const Real id = det != Real(0) ? Real(1) / det : Real(0);
       inv[0] = c00 * id, inv[1] = c11 * id, inv[2] = c22 * id, inv[3] = c01 * id, inv[4] = c02 * id, inv[5] = c12 * id;
     }
-    Real s = (det - kDetNone) / (kDetFull - kDetNone);
+    const Real g = det > Real(0) ? (Dim == 2 ? sqrt(det) : cbrt(det)) : Real(0);
+    Real s = (g - lo) / (hi - lo);
     s = s < Real(0) ? Real(0) : (s > Real(1) ? Real(1) : s);
     for (int k = 0; k < ncomp; ++k) B[k] = s * inv[k] + (Real(1) - s) * (k < Dim ? Real(1) : Real(0));
   }

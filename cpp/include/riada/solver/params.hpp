@@ -41,7 +41,7 @@ using physics::CorrectionKind;
   X(CorrectionKind, correction_kind) X(double, correction_coef) X(double, correction_v_floor)            \
   X(bool, correction_bounded)                                                                            \
   X(double, beta) X(double, eta2_factor) X(double, xsph_eps) X(bool, xsph_bounded) X(bool, xsph_continuity)  \
-  X(bool, kernel_correction)                                                                             \
+  X(bool, kernel_correction) X(double, kernel_correction_lo) X(double, kernel_correction_hi)             \
   X(Boundary, boundary) X(double, dummy_p_min)                                                            \
   X(double, lj_D) X(int, lj_p1) X(int, lj_p2) X(double, lj_r0)                                            \
   X(DensityFilter, density_filter) X(double, sigma_k) X(double, delta)                                    \
