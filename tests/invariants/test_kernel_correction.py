@@ -181,3 +181,8 @@ def test_resume_continues_bit_for_bit():
     assert fa["steps"] == fb["steps"]
     for k in ("position", "velocity", "density", "kernel_correction"):
         assert np.array_equal(fa[k], fb[k]), k
+
+
+def test_blend_thresholds_out_of_order_are_refused():
+    with pytest.raises(ValueError, match="kernel_correction_hi .* must exceed kernel_correction_lo"):
+        PhysicsParams(dp=DP, cs_min=10.0, kernel_correction=True, kernel_correction_lo=0.9, kernel_correction_hi=0.8)
