@@ -125,12 +125,12 @@ class PhysicsParams(Model):
         "with the momentum velocity v (docs/theory/xsph.md)")
     kernel_correction: bool = Field(
         False, description="kernel-gradient correction of the pressure term (Bonet & Lok 1999, symmetric "
-        "form): momentum sums m (P_a B_a + P_b B_b) grad W and continuity m v_ab . B_a grad W, B_a the "
-        "inverse of the moment matrix sum_b V_b (r_b - r_a) (x) grad_a W_ab of the previous gather (one "
-        "stage behind; blended to I where the support is badly truncated), so that the discrete pressure "
-        "gradient is exact for a linear pressure and a column at rest balances gravity at rho0 g; the "
-        "viscosity and delta-SPH terms stay uncorrected. CPU: the direct pair walk only (slower); "
-        "False = the paper (docs/theory/kernel_correction.md)")
+        "form): momentum sums m (P_a B_a + P_b B_b) grad W, B_a the inverse of the moment matrix "
+        "sum_b V_b (r_b - r_a) (x) grad_a W_ab of the previous gather (one stage behind; the identity where "
+        "the support is truncated, see kernel_correction_lo), so that the discrete pressure gradient is exact "
+        "for a linear pressure and a column at rest balances gravity at rho0 g; continuity, viscosity and "
+        "delta-SPH stay uncorrected (a corrected continuity loses the fluid's volume). About 0.8 of the "
+        "throughput on the CPU; False = the paper (docs/theory/kernel_correction.md)")
     kernel_correction_lo: float = Field(
         0.8, ge=0, le=1, description="kernel_correction's blend toward the uncorrected gradient where the support is "
         "truncated: with g = det(L)^(1/dim), the geometric mean of the moment matrix's eigenvalues (0.974 "

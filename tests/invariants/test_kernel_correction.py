@@ -1,9 +1,9 @@
-"""kernel_correction (docs/theory/kernel_correction.md): the pressure term and continuity read
-grad_a W_ab through B_a = L_a^-1, L_a = -sum_b V_b F r_ab (x) r_ab of the previous gather,
-in the symmetric form  dv_a/dt = -sum_b m (P_a/rho_a^2 B_a + P_b/rho_b^2 B_b) F r_ab,
-drho_a/dt = sum_b m v_ab . B_a F r_ab. Checked here against NumPy on a jittered cloud, for the
-conservation of momentum and of energy (the two are each other's work), for the exact gradient
-of a linear pressure on a lattice, and for a resumed run continuing bit for bit."""
+"""kernel_correction (docs/theory/kernel_correction.md): the pressure term reads grad_a W_ab
+through B_a = L_a^-1, L_a = -sum_b V_b F r_ab (x) r_ab of the previous gather, in the symmetric
+form  dv_a/dt = -sum_b m (P_a/rho_a^2 B_a + P_b/rho_b^2 B_b) F r_ab; continuity stays
+uncorrected. Checked here against NumPy on a jittered cloud, for the conservation of momentum,
+for the exact gradient of a linear pressure on a lattice, and for a resumed run continuing bit
+for bit."""
 
 import numpy as np
 import pytest
@@ -47,7 +47,7 @@ def unpack(b, dim):
 
 
 def reference(pos, vel, rho, P, B, dim):
-    """NumPy: L_a (to invert for the next gather), and this gather's drho/dt and dv/dt with B."""
+    """NumPy: L_a (to invert for the next gather), this gather's drho/dt (uncorrected) and dv/dt with B."""
     m = 1000.0 * DP**dim
     i, j = cKDTree(pos).query_pairs(2 * H, output_type="ndarray").T
     i, j = np.concatenate([i, j]), np.concatenate([j, i])
@@ -57,8 +57,8 @@ def reference(pos, vel, rho, P, B, dim):
     np.add.at(L, i, -(m / rho[j] * F)[:, None, None] * np.einsum("kd,ke->kde", rab, rab))
     Ba_r = np.einsum("kde,ke->kd", B[i], rab)
     Bb_r = np.einsum("kde,ke->kd", B[j], rab)
-    drho = np.zeros(len(pos))
-    np.add.at(drho, i, m * F * np.einsum("kd,kd->k", vel[i] - vel[j], Ba_r))
+    drho = np.zeros(len(pos))  # continuity: uncorrected
+    np.add.at(drho, i, m * F * np.einsum("kd,kd->k", vel[i] - vel[j], rab))
     pr = P / rho**2
     acc = np.zeros_like(pos)
     np.add.at(acc, i, -m * F[:, None] * (pr[i, None] * Ba_r + pr[j, None] * Bb_r))
@@ -102,21 +102,20 @@ def test_rates_and_B_match_numpy(dim):
 
 
 @pytest.mark.parametrize("dim", [2, 3])
-def test_momentum_and_energy_are_conserved(dim):
-    """Sum_a m dv_a/dt = 0, and the kinetic power sum_a m v_a . dv_a/dt is the negative of the
-    compression power sum_a m P_a/rho_a^2 drho_a/dt: the corrected pressure term does work
-    exactly as the corrected continuity stores it (no viscosity here)."""
+def test_momentum_is_conserved(dim):
+    """Sum_a m dv_a/dt = 0 between fluid particles (each B on its own particle's pressure), while
+    the pressure force differs from the uncorrected one by far more than rounding."""
     pos, vel, rho = jittered(dim, seed=11)
     s = make(pos, dim, vel, rho)._solver
     s.evaluate_rates()
     s.evaluate_rates()  # with B
-    r = lambda f: np.array(f(), dtype=float)  # noqa: E731
-    acc, v, drho, P, rho = r(s.dvdt).T, r(s.vel).T, r(s.drho), r(s.pressure), r(s.rho)
-    scale = np.abs(acc).sum()
-    assert np.abs(acc.sum(axis=0)).max() < 1e-5 * scale
-    kinetic = float(np.sum(v * acc))
-    compression = float(np.sum(P / rho**2 * drho))
-    assert abs(kinetic + compression) < 1e-4 * (np.abs(v * acc).sum() + np.abs(P / rho**2 * drho).sum())
+    acc = np.array(s.dvdt(), dtype=float).T
+    assert np.abs(acc.sum(axis=0)).max() < 1e-5 * np.abs(acc).sum()
+    plain = make(pos, dim, vel, rho, kernel_correction=False)._solver
+    plain.evaluate_rates()
+    order = np.lexsort(np.array(s.pos(), dtype=float)), np.lexsort(np.array(plain.pos(), dtype=float))
+    a0 = np.array(plain.dvdt(), dtype=float).T[order[1]]
+    assert np.abs(acc[order[0]] - a0).max() > 0.05 * np.abs(a0).max()
 
 
 @pytest.mark.parametrize("dim", [2, 3])

@@ -4,9 +4,10 @@
 //               (xsph_continuity: v_ab + dv^_a - dv^_b, with XSPH's correction dv^ of the
 //               previous gather, so that the density follows the motion dr/dt)
 //   dv_a/dt   = - sum_b m (P_a + P_b + Pi_ab) grad_a W_ab + g + sum_walls f_LJ
-//               (kernel_correction: P_a B_a + P_b B_b in place of P_a + P_b, and the
-//               continuity's grad_a W_ab read as B_a grad_a W_ab, B the lagged inverse of the
-//               moment matrix L summed here too: physics/kernel_correction.hpp)
+//               (kernel_correction: P_a B_a + P_b B_b in place of P_a + P_b, B the lagged
+//               inverse of the moment matrix L summed here too: physics/kernel_correction.hpp;
+//               continuity stays uncorrected, so that rho follows the summation density and
+//               the fluid keeps its volume)
 //   (with dummy walls, b runs over the dummies within 2h too, in continuity and momentum)
 //               [- damping v_a: dynamic relaxation, used only to settle a fluid at rest]
 //   dr_a/dt   = v_a + eps sum_b (m / rhobar_ab) v_ba W_ab                (XSPH)
@@ -207,14 +208,10 @@ struct FluidRates {
       t.xs[d] = -xw * vab[d];  // v_ba = -v_ab
       t.D[d] = mF * rab[d];
     }
-    if (feat.kgc) {  // B_a grad_a W_ab in continuity, P_a B_a + P_b B_b in the pressure term
+    if (feat.kgc) {  // P_a B_a + P_b B_b in the pressure term; continuity stays uncorrected
       Real Bb[KGC::ncomp];
       for (int k = 0; k < KGC::ncomp; ++k) Bb[k] = C.B[k][b];
       const Vec<Dim> Ba_r = KGC::apply(A.B, rab), Bb_r = KGC::apply(Bb, rab);
-      Vec<Dim> vh = vab;
-      if (feat.xcont)
-        for (int d = 0; d < Dim; ++d) vh[d] += A.xc[d] - C.xc[d][b];
-      t.cont = mF * dot(vh, Ba_r);
       const Real fv = physics::momentum_pair(mF, Real(0), Real(0), R, pi);  // Pi (and R) uncorrected
       for (int d = 0; d < Dim; ++d) t.acc[d] = -mF * (A.P * Ba_r[d] + P_b * Bb_r[d]) + fv * rab[d];
       KGC::add_outer(t.L, -(mass / rho_b) * F, rab);
@@ -264,7 +261,6 @@ struct FluidRates {
     for (int d = 0; d < Dim; ++d) t.acc[d] = fp * rab[d], t.D[d] = mF * rab[d];
     if (feat.kgc) {  // a's B on both sides: the fixed dummy has no B of its own
       const Vec<Dim> Ba_r = KGC::apply(A.B, rab);
-      t.cont = mF * dot(feat.xcont ? A.v + A.xc : A.v, Ba_r);
       const Real P_w = physics::p_over_rho2(dummy_p[b], rho_b);
       const Real fv = physics::momentum_pair(mF, Real(0), Real(0), Real(0), pi);
       for (int d = 0; d < Dim; ++d) t.acc[d] = -mF * (A.P + P_w) * Ba_r[d] + fv * rab[d];

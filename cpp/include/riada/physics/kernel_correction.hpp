@@ -1,6 +1,7 @@
 // Kernel-gradient correction of the pressure term (`physics.kernel_correction`,
 // docs/theory/kernel_correction.md; Bonet & Lok 1999, in the symmetric form that keeps
-// linear momentum, e.g. Zhang, Rezavand & Hu 2021's SPHinXsys, Wang et al. 2023):
+// linear momentum, -sum_b m (P_a/rho_a^2 B_a + P_b/rho_b^2 B_b) grad_a W_ab, as the
+// momentum step of SPHinXsys' Integration1stHalfCorrect has it; continuity uncorrected):
 //   L_a = sum_b V_b (r_b - r_a) (x) grad_a W_ab = -sum_b V_b F r_ab (x) r_ab   (V_b = m / rho_b)
 //   B_a = L_a^-1, so that sum_b V_b (f_b - f_a) B_a grad_a W_ab is exact for a linear f.
 // L is symmetric, stored packed: 2D (xx, yy, xy), 3D (xx, yy, zz, xy, xz, yz).
