@@ -52,6 +52,7 @@ def test_every_value_reaches_the_engine_under_its_own_name():
     changes["lj_p1"] = 5
     changes["xsph_eps"] = 0.4
     changes["shifting_max"] = 0.2
+    changes["kernel_correction_lo"], changes["kernel_correction_hi"] = 0.71, 0.93  # both in [0, 1], lo < hi
     changes["tensile_eps"] = 0.3
     changes["viscosity"] = "alpha_vor"
     changes["density_filter"] = "delta_sph_fourtakas2019"
