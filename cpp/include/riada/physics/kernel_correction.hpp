@@ -12,8 +12,8 @@
 // singular; B is blended toward I there, on g = det(L)^(1/Dim), the geometric mean of L's
 // eigenvalues (0.974 inside, about 0.49 on a flat free surface in 2D and 3D alike): none for
 // g <= lo, full for g >= hi (physics.kernel_correction_lo, _hi: 0.8, 0.95, so that only the
-// fluid with a nearly full support is corrected; the near-surface layer spoils the H300
-// sensor-2 plateau otherwise, docs/theory/kernel_correction.md).
+// fluid with a nearly full support is corrected, where L^-1 stays near the identity;
+// docs/theory/kernel_correction.md).
 #pragma once
 
 #include "riada/config.hpp"
