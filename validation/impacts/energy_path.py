@@ -6,12 +6,13 @@ impact times of each against the experiment's first-impact onset (H30 only: Lobo
 sensor-1 onset T = 2.44, t = T sqrt(H / g) = 0.427 s, ../shared/validation/README.md item 5; the
 physical model's later impact times are not in the paper, which gives the counts only).
 
-Reads the saved evidence only (validation/impacts/calibration/h<H>_dp<dp>_riada_xcont*/, written by
-save_runs.py): each member's *_timeseries.csv and *_run.json.
+Reads the saved evidence only (validation/impacts/calibration/h<H>_dp<dp>_riada_xcont*/ for the loss kind and
+the uncorrected runs, h<H>_dp<dp>_riada_energy/ and _paper/ for the other two kinds, written by save_runs.py):
+each member's *_timeseries.csv and *_run.json. The figure shows the loss kind; the table every kind.
 
     python validation/impacts/energy_path.py [OUT.png]   (default: calibration/energy_path.png)
 
-It prints, per (H, dp, C_L), the members' E / E_pi at 1, 2, 4, 6, 8 and 10 s (min-max) and the
+It prints, per (H, dp, kind, coefficient), the members' E / E_pi at 1, 2, 4, 6, 8 and 10 s (min-max) and the
 medians of their first three impact times."""
 
 import json
@@ -28,13 +29,16 @@ HERE = Path(__file__).resolve().parent
 CAL = HERE / "calibration"
 T_ROWS = [1, 2, 4, 6, 8, 10]
 FIRST_IMPACT_EXPERIMENT = {30: 2.44 * np.sqrt(0.3 / 9.81)}  # s; sensor-1 onset (shared README item 5)
-NAME = re.compile(r"h(?P<H>\d+)_dp(?P<dp>[\d.]+)_(?:C(?P<coef>[\d.]+)|unc_xcont)(?:_s(?P<seed>\d+))?_timeseries\.csv$")
+# member files: h<H>_dp<dp>_<C|E|P><coef>_s<seed> (loss, energy, paper kind) or h<H>_dp<dp>_unc_xcont
+NAME = re.compile(r"h(?P<H>\d+)_dp(?P<dp>[\d.]+)_(?:[CEP](?P<coef>[\d.]+)|unc_xcont)(?:_s(?P<seed>\d+))?_timeseries\.csv$")
+FOLDERS = ("h*_dp*_riada_xcont*", "h*_dp*_riada_energy", "h*_dp*_riada_paper")  # the riada preset's members
 
 
 def members() -> pd.DataFrame:
-    """Every saved riada-preset member: H, dp, coef (0 uncorrected), seed, time series, impacts."""
+    """Every saved riada-preset member: H, dp, kind ("none" uncorrected), coef (0 uncorrected), seed, time
+    series, impacts."""
     rows = []
-    for folder in sorted(CAL.glob("h*_dp*_riada_xcont*")):
+    for folder in sorted(f for pattern in FOLDERS for f in CAL.glob(pattern)):
         if "kgc" in folder.name:  # the kernel-correction runs are another setting
             continue
         for ts_path in sorted(folder.glob("*_timeseries.csv")):
@@ -47,7 +51,9 @@ def members() -> pd.DataFrame:
             lo, hi = np.asarray(tank["lo"]), np.asarray(tank["hi"])
             dp = float(info["physics"]["dp"])
             F_rest = rest_load(info["particles"]["fluid"] * dp**3, hi[0] - lo[0], hi[1] - lo[1], 1000.0, 9.81)
-            rows.append({"H": int(m["H"]), "dp": dp, "coef": float(m["coef"] or 0.0), "seed": int(m["seed"] or 0),
+            corr = info["physics"].get("correction") or {}
+            kind = corr.get("kind", "none") if float(corr.get("coef", 0.0)) else "none"
+            rows.append({"H": int(m["H"]), "dp": dp, "kind": kind, "coef": float(m["coef"] or 0.0), "seed": int(m["seed"] or 0),
                          "status": info["status"], "ts": ts, "F_rest": F_rest, "impacts": wall_impacts(ts, F_rest).times})
     return pd.DataFrame(rows)
 
@@ -58,10 +64,10 @@ def energy_at(ts: pd.DataFrame, t: float) -> float:
 
 def summary(df: pd.DataFrame) -> pd.DataFrame:
     out = []
-    for (H, dp, coef), g in df.groupby(["H", "dp", "coef"]):
+    for (H, dp, kind, coef), g in df.groupby(["H", "dp", "kind", "coef"]):
         e = np.array([[energy_at(ts, t) for t in T_ROWS] for ts in g["ts"]])
         first3 = [np.median([imp[k] for imp in g["impacts"] if len(imp) > k]) for k in range(3)]
-        out.append({"H": H, "dp": dp, "C_L": coef, "members": len(g), "counts": " ".join(str(len(i)) for i in g["impacts"]),
+        out.append({"H": H, "dp": dp, "kind": kind, "coef": coef, "members": len(g), "counts": " ".join(str(len(i)) for i in g["impacts"]),
                     **{f"E({t})": f"{lo:.2f}-{hi:.2f}" if f"{lo:.2f}" != f"{hi:.2f}" else f"{lo:.2f}"
                        for t, lo, hi in zip(T_ROWS, e.min(0), e.max(0))},
                     "impacts 1-3 (s)": " ".join(f"{x:.2f}" for x in first3)})
@@ -79,7 +85,7 @@ def main() -> None:
     ens = pd.read_csv(HERE / "ensemble.csv", comment="#")
     cal = ens[(ens["kind"] == "loss") & (ens["setting"] == "riada") & (ens["role"] == "calibrated")]["coef"]
     C_L = float(cal.iloc[0])
-    shown = df[np.isclose(df["coef"], 0.0) | np.isclose(df["coef"], C_L)]  # the other C_L: in the table only
+    shown = df[(df["kind"] == "none") | ((df["kind"] == "loss") & np.isclose(df["coef"], C_L))]  # the other C_L: in the table only
     fig, ax = plt.subplots(1, 2, figsize=(14, 5.5), sharey=True)
     colors = {0.02: "tab:blue", 0.015: "tab:orange", 0.01: "tab:green", 0.005: "tab:purple"}
     for a, H in zip(ax, (30, 60)):

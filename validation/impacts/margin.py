@@ -1,4 +1,4 @@
-"""How close the target impact came: a continuous calibration of the loss kind (issue 24).
+"""How close the target impact came: a continuous calibration of each U_corr kind (issue 24).
 
 The impact count is a step function of C_L: the N-th impact (N = 7 for H30, 9 for H60) counts when
 the smoothed end-wall load passes 2 F_rest (riada.post.dam_break), and near a bracket's edge it
@@ -8,11 +8,13 @@ of the run: >= 2 where the N-th impact came. Its median over an ensemble moves s
 so the coefficient at which it crosses 2 (linear between the two tried values around it) is a
 calibration finer than the bracket of counts.
 
-Reads the saved riada-preset members (energy_path.members(): calibration/h<H>_dp<dp>_riada_xcont*/).
+Reads the saved riada-preset members (energy_path.members(): calibration/h<H>_dp<dp>_riada_xcont*/ for the
+loss kind, _riada_energy/ and _riada_paper/ for the others; the uncorrected members count as coefficient 0 of
+every kind).
 
     python validation/impacts/margin.py
 
-prints per (H, dp, C_L) the members' margins and their median, and per (H, dp) the crossing.
+prints per (kind, H, dp, coefficient) the members' margins and their median, and per (kind, H, dp) the crossing.
 ensemble_brackets() gives the bracket of counts from ensemble.csv (coef_vs_dp.py, check.py)."""
 
 import numpy as np
@@ -63,32 +65,36 @@ def margin(ts: pd.DataFrame, F_rest: float, impacts: list[float], n: int) -> flo
 def table() -> pd.DataFrame:
     df = members()
     out = []
-    for (H, dp, coef), g in df.groupby(["H", "dp", "coef"]):
+    for (kind, H, dp, coef), g in df.groupby(["kind", "H", "dp", "coef"]):
         m = [margin(r.ts, r.F_rest, r.impacts, TARGET[H]) for r in g.itertuples()]
-        out.append({"H": H, "dp": dp, "C_L": coef, "members": len(m), "margins": " ".join(f"{x:.2f}" for x in m),
+        out.append({"kind": kind, "H": H, "dp": dp, "coef": coef, "members": len(m), "margins": " ".join(f"{x:.2f}" for x in m),
                     "median": float(np.nanmedian(m)) if np.isfinite(m).any() else np.nan})
     return pd.DataFrame(out)
 
 
-def crossings(t: pd.DataFrame) -> pd.DataFrame:
-    """Per (H, dp): C_L where the median margin crosses HIGH, linear between the tried values around it."""
+def crossings(t: pd.DataFrame, kind: str = "loss") -> pd.DataFrame:
+    """Per (H, dp): the coefficient of `kind` where the median margin crosses HIGH, linear between the
+    tried values around it (the uncorrected members are its coefficient 0)."""
     out = []
+    t = t[t["kind"].isin([kind, "none"])]
     for (H, dp), g in t.dropna(subset=["median"]).groupby(["H", "dp"]):
-        g = g.sort_values("C_L")
-        c, m = g["C_L"].to_numpy(), g["median"].to_numpy()
+        g = g.sort_values("coef")
+        c, m = g["coef"].to_numpy(), g["median"].to_numpy()
         k = np.flatnonzero((m[:-1] < HIGH) & (m[1:] >= HIGH))
         if len(k):
             i = k[0]
-            out.append({"H": H, "dp": dp, "C_star": c[i] + (HIGH - m[i]) * (c[i + 1] - c[i]) / (m[i + 1] - m[i]),
-                        "between": f"{c[i]:g} ({m[i]:.2f}) and {c[i + 1]:g} ({m[i + 1]:.2f})"})
+            spread = g["margins"].to_numpy()
+            out.append({"kind": kind, "H": H, "dp": dp, "C_star": c[i] + (HIGH - m[i]) * (c[i + 1] - c[i]) / (m[i + 1] - m[i]),
+                        "between": f"{c[i]:g} ({m[i]:.2f}) and {c[i + 1]:g} ({m[i + 1]:.2f})",
+                        "members' margins": f"{spread[i]} | {spread[i + 1]}"})
         else:
-            out.append({"H": H, "dp": dp, "C_star": np.nan,
+            out.append({"kind": kind, "H": H, "dp": dp, "C_star": np.nan,
                         "between": "not bracketed: " + " ".join(f"{a:g} ({b:.2f})" for a, b in zip(c, m))})
-    return pd.DataFrame(out)
+    return pd.DataFrame(out, columns=["kind", "H", "dp", "C_star", "between", "members' margins"])
 
 
 if __name__ == "__main__":
     t = table()
     with pd.option_context("display.width", 200, "display.max_colwidth", 60):
         print(t.to_string(index=False))
-        print(crossings(t).to_string(index=False))
+        print(pd.concat([crossings(t, k) for k in ("loss", "energy", "paper")]).to_string(index=False))
