@@ -57,7 +57,7 @@ def main() -> None:
     out = Path(sys.argv[1]) if len(sys.argv) > 1 else HERE / "calibration" / "coef_vs_dp.png"
     paper = pd.read_csv(HERE / "paper_table3.csv", comment="#")
     riada = single_run_rows()
-    fig, ax = plt.subplots(1, 2, figsize=(13, 6))
+    fig, ax = plt.subplots(1, 2, figsize=(14, 7))
     style = {30: "-", 60: "--"}
 
     def draw(g, label, color, marker, hollow=None, shift=0.0):
@@ -77,7 +77,7 @@ def main() -> None:
     colors = {"loss": "tab:blue", "energy": "tab:red", "paper": "tab:green"}
     faded = {"energy": "lightsalmon", "paper": "yellowgreen"}
     for (H, kind), g in riada.groupby(["H", "kind"]):
-        draw(g, f"riada {kind} kind, H{H} (paper preset + LJ walls, single runs)", faded[kind], "o",
+        draw(g, f"riada {kind}, H{H}, paper preset + LJ walls (single runs)", faded[kind], "o",
              hollow=(g["exact"] != "yes"))
     ens = pd.read_csv(HERE / "ensemble.csv", comment="#")
     mt = margin_table()
@@ -86,23 +86,23 @@ def main() -> None:
         b = ensemble_brackets(ens, kind)
         brackets[kind] = b
         for H, g in (b.assign(lo=b["lo"].where(b["lo"] > 0)).groupby("H") if len(b) else []):  # a bracket down to 0: no bar (log)
-            draw(g, f"riada {kind} kind, H{H} (riada preset, ensemble median; bar: bracket)", color, "s",
+            draw(g, f"riada {kind}, H{H}, riada preset (ensemble median; bar: bracket)", color, "s",
                  hollow=g["lo"].isna(), shift=0.0002 * (H == 60))  # H60 shifted right a little: it may lie on H30
         stars[kind] = crossings(mt, kind)
         for H, g in stars[kind].dropna(subset=["C_star"]).rename(columns={"C_star": "coef"}).groupby("H"):
-            draw(g, f"riada {kind} kind, H{H}: median peak load of the target impact crosses 2 F_rest (margin.py)",
+            draw(g, f"riada {kind}, H{H}, riada preset: where the peak load crosses 2 F_rest (margin.py)",
                  color, "*")
     ax[0].set(xlabel="dp (m)", ylabel="calibrated coefficient", yscale="log",
               title="calibrated coefficient (H30 solid, H60 dashed)")
     ax[1].set(xlabel="dp (m)", ylabel="coefficient / its value at dp 0.02", yscale="log",
               title="relative to dp 0.02: the paper's falls 44x (H30) and 41x (H60)")
     ax[1].axhspan(1 / 1.5, 1.5, color="tab:blue", alpha=0.08, lw=0)
-    ax[1].annotate("issue 24 goal: within 1.5x", (0.0052, 1.3), fontsize=8, color="tab:blue")
+    ax[1].annotate("issue 24 goal: within 1.5x", (0.0085, 1.3), fontsize=8, color="tab:blue")
     for a in ax:
         a.grid(alpha=0.3, which="both")
         a.invert_xaxis()  # finer to the right, as refinement goes
-    fig.legend(*ax[0].get_legend_handles_labels(), fontsize=8, loc="lower center", ncol=3, frameon=False)
-    fig.tight_layout(rect=(0, 0.16, 1, 1))
+    fig.legend(*ax[0].get_legend_handles_labels(), fontsize=7.5, loc="lower center", ncol=3, frameon=False)
+    fig.tight_layout(rect=(0, 0.2, 1, 1))
     fig.savefig(out, dpi=110)
     table = pd.concat([brackets[k].assign(kind=k).merge(stars[k], how="outer",
                                                           on=["kind", "H", "dp"]) for k in colors if len(brackets[k])])
