@@ -17,6 +17,8 @@ every kind).
 prints per (kind, H, dp, coefficient) the members' margins and their median, and per (kind, H, dp) the crossing.
 ensemble_brackets() gives the bracket of counts from ensemble.csv (coef_vs_dp.py, check.py)."""
 
+import inspect
+
 import numpy as np
 import pandas as pd
 
@@ -24,8 +26,6 @@ try:  # a script in this folder, or impacts.margin under pytest (check.py)
     from .energy_path import members
 except ImportError:
     from energy_path import members
-import inspect
-
 from riada.post.dam_break import smooth, wall_impacts
 
 TARGET = {30: 7, 60: 9}
