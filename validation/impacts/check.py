@@ -149,3 +149,23 @@ def test_loss_kind_calibrates_within_1p5x_at_every_dp(dp):
     ref, here = loss_crossing(0.02, setting, n), loss_crossing(dp, setting, n)
     print(f"H30: calibrated C_L {here:.3f} at dp {dp}, {ref:.3f} at dp 0.02: ratio {ref / here:.2f}")
     assert 1 / 1.5 < ref / here < 1.5
+
+
+@pytest.mark.parametrize("H", [30, 60])
+@pytest.mark.parametrize("dp", [0.02, 0.015, 0.01])
+@pytest.mark.parametrize("kind", ["loss", "energy", "paper"])
+def test_every_kind_is_bracketed_with_its_evidence_saved(kind, H, dp):
+    """Issue 24's table: each kind's coefficient on the riada preset is bracketed by ensemble at
+    three dp for H30 and H60 (ensemble.csv; the uncorrected rows are coefficient 0 of every kind),
+    and every row of the bracket has its members saved (calibration/<evidence>/, save_runs.py).
+    Reads the files only; the members themselves are rerun by the tests above."""
+    b = ensemble_brackets(ENSEMBLE, kind)
+    b = b[(b["H"] == H) & ((b["dp"] - dp).abs() < 1e-9)]
+    assert len(b), f"ensemble.csv: no {kind} coefficient reached {PHYSICAL[H]} at H{H} dp {dp}"
+    lo, hi = float(b["lo"].iloc[0]), float(b["coef"].iloc[0])
+    assert np.isfinite(lo), f"ensemble.csv: no {kind} trial below {hi} (nor an uncorrected one) fell short at H{H} dp {dp}"
+    rows = ENSEMBLE[(ENSEMBLE["setting"] == "riada") & (ENSEMBLE["H"] == H) & ((ENSEMBLE["dp"] - dp).abs() < 1e-9)
+                    & ENSEMBLE["coef"].isin([lo, hi]) & ((ENSEMBLE["kind"] == kind) | (ENSEMBLE["coef"] == 0))]
+    print(f"{kind} H{H} dp {dp}: {lo:g} < C <= {hi:g}, counts at {hi:g}: {b['counts'].iloc[0]}")
+    for r in rows.itertuples():
+        assert (HERE / "calibration" / r.evidence).is_dir(), f"ensemble.csv row {kind} {r.coef}: no {r.evidence}/"

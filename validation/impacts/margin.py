@@ -36,8 +36,9 @@ HIGH, MIN_GAP, WINDOW = (_RULE[k].default for k in ("high", "min_gap", "window")
 def ensemble_brackets(ens: pd.DataFrame, kind: str = "loss", setting: str = "riada") -> pd.DataFrame:
     """Per (H, dp): the smallest coefficient whose median reached the target (`coef`), the largest
     tried below it whose median fell short (`lo`, NaN if none), the members' counts at `coef`, and
-    every tried coefficient whose median equals the target exactly (`exact`)."""
-    g = ens[(ens["kind"] == kind) & (ens["setting"] == setting) & ens["median"].notna()]
+    every tried coefficient whose median equals the target exactly (`exact`). The uncorrected rows
+    (coefficient 0, filed under the loss kind) are coefficient 0 of every kind: the same runs."""
+    g = ens[((ens["kind"] == kind) | (ens["coef"] == 0)) & (ens["setting"] == setting) & ens["median"].notna()]
     out = []
     for (H, dp), rows in g.groupby(["H", "dp"]):
         rows = rows.sort_values("coef")
