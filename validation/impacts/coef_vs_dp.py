@@ -102,6 +102,8 @@ def main() -> None:
         a.grid(alpha=0.3, which="both")
         a.invert_xaxis()  # finer to the right, as refinement goes
     fig.legend(*ax[0].get_legend_handles_labels(), fontsize=7.5, loc="lower center", ncol=3, frameon=False)
+    fig.text(0.5, 0.005, "hollow marker: no tried value above 0 fell short below it (for the ensembles: the bracket "
+             "reaches down to the uncorrected run), so it is an upper bound only", ha="center", fontsize=7.5)
     fig.tight_layout(rect=(0, 0.2, 1, 1))
     fig.savefig(out, dpi=110)
     table = pd.concat([brackets[k].assign(kind=k).merge(stars[k], how="outer",
