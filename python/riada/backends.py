@@ -35,8 +35,9 @@ def resolve(requested: str | None = None) -> str:
     if name not in HOST + ("cuda",):
         raise BackendError(f"backend {name!r}: choose one of {', '.join(KINDS + HOST)}")
     if name not in _core.backends:
+        hint = "; run on the CPU with backend = 'cpu' (--backend cpu)" if name == "cuda" else ""
         raise BackendError(f"backend {name!r}: {_core.cuda_unavailable() if name == 'cuda' else 'not in this build'} "
-                           f"(this build has {', '.join(_core.backends)})")
+                           f"(this build has {', '.join(_core.backends)}){hint}")
     if name == "cuda":
         why = _core.cuda_unavailable()
         if why:
