@@ -19,6 +19,7 @@ from . import _core
 
 HOST = ("openmp", "serial")
 KINDS = ("cpu", "cuda")
+CPU_HINT = "; run on the CPU with backend = 'cpu' (--backend cpu)"  # what to do where cuda cannot run
 
 
 class BackendError(ValueError):
@@ -35,13 +36,13 @@ def resolve(requested: str | None = None) -> str:
     if name not in HOST + ("cuda",):
         raise BackendError(f"backend {name!r}: choose one of {', '.join(KINDS + HOST)}")
     if name not in _core.backends:
-        hint = "; run on the CPU with backend = 'cpu' (--backend cpu)" if name == "cuda" else ""
+        hint = CPU_HINT if name == "cuda" else ""
         raise BackendError(f"backend {name!r}: {_core.cuda_unavailable() if name == 'cuda' else 'not in this build'} "
                            f"(this build has {', '.join(_core.backends)}){hint}")
     if name == "cuda":
         why = _core.cuda_unavailable()
         if why:
-            raise BackendError(f"backend 'cuda': {why}; run on the CPU with backend = 'cpu' (--backend cpu)")
+            raise BackendError(f"backend 'cuda': {why}{CPU_HINT}")
     return name
 
 
