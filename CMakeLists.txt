@@ -1,6 +1,14 @@
 cmake_minimum_required(VERSION 3.18...3.31)
 project(riada LANGUAGES CXX VERSION 0.1.0)
 
+# pip install: this file is built again as an inner project that survives between
+# installs (cmake/superbuild.cmake); everything below is that inner project, and what a
+# plain CMake build (CMakePresets.json) runs
+if(SKBUILD)
+  include(cmake/superbuild.cmake)
+  return()
+endif()
+
 option(RIADA_DOUBLE "Build the engine in double precision (Real = double)" OFF)
 option(RIADA_NATIVE "Tune for this machine's CPU (-march=native)" OFF)
 # The CUDA backend (issue 19): AUTO builds it where a CUDA compiler is found, ON
@@ -20,23 +28,59 @@ find_package(OpenMP COMPONENTS CXX)
 
 # The engine (header-only physics + the backend-agnostic solver) is built once per CPU
 # flavour, each into its own Python extension riada._core_<flavour>; riada/_core.py
-# loads the best one the CPU runs (runtime dispatch, issue 20):
-#   RIADA_NATIVE=ON   one flavour, "native" (-march=native): the fastest on this machine
-#   otherwise, x86-64 with GCC or Clang: "generic" (baseline x86-64), "avx2"
-#                     (-march=x86-64-v3: AVX2, FMA) and "avx512" (-march=x86-64-v4), so
-#                     that one build (a wheel) runs the fast paths wherever they exist
-#   elsewhere         "generic" only
-# RIADA_FLAVORS overrides the list (e.g. "generic;avx2" for a quicker build).
+# loads the best one the CPU runs (runtime dispatch):
+#   RIADA_NATIVE=ON     one flavour, "native" (-march=native): the fastest on this machine
+#   RIADA_PORTABLE=ON   x86-64 with GCC or Clang: "generic" (baseline x86-64), "avx2"
+#                       (-march=x86-64-v3: AVX2, FMA) and "avx512" (-march=x86-64-v4), so
+#                       that one build (a wheel) runs the fast paths wherever they exist
+#   RIADA_PORTABLE=OFF  a source install: the flavour this CPU runs best, plus "generic"
+#                       (the fallback, and what RIADA_ISA=generic tests)
+#   elsewhere           "generic" only
+# RIADA_PORTABLE=AUTO (the default) is ON where the build cannot run what it builds
+# (cross-compiling) and OFF otherwise; the build backend (build_support/riada_build.py)
+# sets it ON for a wheel meant to travel (pip wheel, python -m build, cibuildwheel).
+# RIADA_FLAVORS overrides the list (e.g. "generic;avx2").
 set(RIADA_FLAVORS "" CACHE STRING "CPU flavours of the engine (native, generic, avx2, avx512)")
+set(RIADA_PORTABLE "AUTO" CACHE STRING "Build every CPU flavour (ON), this CPU's and generic (OFF), or AUTO")
+string(TOUPPER "${RIADA_PORTABLE}" _riada_portable)
+if(_riada_portable STREQUAL "AUTO")
+  set(_riada_portable OFF)
+  if(CMAKE_CROSSCOMPILING)
+    set(_riada_portable ON)
+  endif()
+endif()
+set(RIADA_BUILD_KIND "custom")
 if(NOT RIADA_FLAVORS)
   if(RIADA_NATIVE)
     set(RIADA_FLAVORS native)
+    set(RIADA_BUILD_KIND "native")
   elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-    set(RIADA_FLAVORS generic avx2 avx512)
+    if(_riada_portable)
+      set(RIADA_FLAVORS generic avx2 avx512)
+      set(RIADA_BUILD_KIND "portable")
+    else()
+      try_run(_riada_run _riada_compiled ${CMAKE_BINARY_DIR}/best_flavor
+              SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cmake/best_flavor.cpp
+              CXX_STANDARD 20 RUN_OUTPUT_VARIABLE _riada_best)
+      string(STRIP "${_riada_best}" _riada_best)
+      if(_riada_compiled AND _riada_run EQUAL 0 AND _riada_best MATCHES "^(avx512|avx2|generic)$")
+        set(RIADA_FLAVORS ${_riada_best})
+        if(NOT _riada_best STREQUAL "generic")
+          list(PREPEND RIADA_FLAVORS generic)
+        endif()
+        set(RIADA_BUILD_KIND "local")
+      else()
+        message(WARNING "riada: could not tell which CPU flavour this machine runs; building all of them")
+        set(RIADA_FLAVORS generic avx2 avx512)
+        set(RIADA_BUILD_KIND "portable")
+      endif()
+    endif()
   else()
     set(RIADA_FLAVORS generic)
+    set(RIADA_BUILD_KIND "generic")
   endif()
 endif()
+message(STATUS "riada: ${RIADA_BUILD_KIND} build, engine flavours ${RIADA_FLAVORS}")
 
 # What a flavour was compiled for, recorded in every run.json: the sums of a pair loop
 # are vectorised per target, so the same case can round differently on another CPU, and a
@@ -108,15 +152,32 @@ endforeach()
 # header (backend/cuda/cuda.hpp) is plain C++ over the runtime API, so the bindings,
 # compiled by the host compiler, call it; the runtime is linked statically and finds
 # the driver only when a device is used, so the module loads on a machine without one.
+# RIADA_CUDA=AUTO builds it where nvcc is found: in a portable build always, otherwise
+# where this machine also shows an NVIDIA GPU or driver (nothing else runs it); ON requires
+# it, OFF leaves it out. RIADA_CUDA_STATUS says which, for `riada info`.
 set(RIADA_HAVE_CUDA OFF)
 string(TOUPPER "${RIADA_CUDA}" _riada_cuda)
+set(RIADA_CUDA_STATUS "RIADA_CUDA=OFF")
 if(NOT _riada_cuda STREQUAL "OFF")
   include(CheckLanguage)
   check_language(CUDA)
-  if(CMAKE_CUDA_COMPILER)
+  set(_riada_gpu_seen OFF)
+  find_program(_riada_smi nvidia-smi)
+  find_library(_riada_libcuda NAMES cuda PATHS /usr/lib/wsl/lib NO_CACHE)
+  if(_riada_smi OR EXISTS /proc/driver/nvidia/version OR EXISTS /dev/nvidia0
+     OR (_riada_libcuda AND NOT _riada_libcuda MATCHES "stubs"))
+    set(_riada_gpu_seen ON)
+  endif()
+  if(NOT CMAKE_CUDA_COMPILER)
+    if(_riada_cuda STREQUAL "ON")
+      message(FATAL_ERROR "RIADA_CUDA=ON but no CUDA compiler was found (set CMAKE_CUDA_COMPILER or put nvcc on PATH)")
+    endif()
+    set(RIADA_CUDA_STATUS "no CUDA compiler (nvcc) was found at build time")
+  elseif(_riada_cuda STREQUAL "ON" OR RIADA_BUILD_KIND STREQUAL "portable" OR _riada_gpu_seen)
     set(RIADA_HAVE_CUDA ON)
-  elseif(_riada_cuda STREQUAL "ON")
-    message(FATAL_ERROR "RIADA_CUDA=ON but no CUDA compiler was found (set CMAKE_CUDA_COMPILER or put nvcc on PATH)")
+    set(RIADA_CUDA_STATUS "built")
+  else()
+    set(RIADA_CUDA_STATUS "nvcc was found, but no NVIDIA GPU or driver on the build machine")
   endif()
 endif()
 if(RIADA_HAVE_CUDA)
@@ -168,15 +229,17 @@ if(RIADA_HAVE_CUDA)
   endif()
   message(STATUS "riada: CUDA backend for architectures ${CMAKE_CUDA_ARCHITECTURES} (${CMAKE_CUDA_COMPILER_VERSION})")
 else()
-  message(STATUS "riada: no CUDA backend (RIADA_CUDA=${RIADA_CUDA})")
+  message(STATUS "riada: no CUDA backend: ${RIADA_CUDA_STATUS}")
 endif()
 
 # Python extension riada._core (only when built for Python, e.g. by pip)
-if(SKBUILD OR RIADA_PYTHON)
+if(RIADA_PYTHON)
   find_package(Python 3.11 COMPONENTS Interpreter Development.Module REQUIRED)
-  execute_process(
-    COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
-    OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE nanobind_ROOT)
+  if(NOT nanobind_DIR)
+    execute_process(
+      COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
+      OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE nanobind_ROOT)
+  endif()
   find_package(nanobind CONFIG REQUIRED)
   # which CPU features this CPU has (riada/_core.py asks before loading a flavour):
   # baseline code only, so that it loads on any x86-64
@@ -193,7 +256,8 @@ if(SKBUILD OR RIADA_PYTHON)
     endif()
     target_compile_definitions(${_mod} PRIVATE RIADA_MODULE=${_mod} RIADA_FLAVOR="${_flavor}"
                                RIADA_VERSION="${PROJECT_VERSION}" RIADA_TARGET="${RIADA_TARGET_${_flavor}}"
-                               RIADA_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
+                               RIADA_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+                               RIADA_BUILD_KIND="${RIADA_BUILD_KIND}" RIADA_CUDA_STATUS="${RIADA_CUDA_STATUS}")
     install(TARGETS ${_mod} LIBRARY DESTINATION riada)
   endforeach()
 endif()

@@ -336,10 +336,18 @@ nb::ndarray<nb::numpy, Index> neighbor_pairs(InReal2 pos_in, std::vector<double>
 #ifndef RIADA_FLAVOR
 #define RIADA_FLAVOR "generic"
 #endif
+#ifndef RIADA_BUILD_KIND  // portable, local, native, generic or custom (CMakeLists.txt)
+#define RIADA_BUILD_KIND "custom"
+#endif
+#ifndef RIADA_CUDA_STATUS
+#define RIADA_CUDA_STATUS "not built"
+#endif
 
 NB_MODULE(RIADA_MODULE, m) {
   m.doc() = "riada C++ core: WCSPH engine (one submodule of Solver classes per backend); loaded as riada._core";
   m.attr("flavor") = RIADA_FLAVOR;  // the CPU flavour of this extension (riada/_core.py)
+  m.attr("build_kind") = RIADA_BUILD_KIND;    // which flavours the build chose to compile
+  m.attr("cuda_status") = RIADA_CUDA_STATUS;  // whether the CUDA backend was built, and if not why
   m.attr("real_dtype") = sizeof(Real) == 4 ? "float32" : "float64";
   // the build a result came from (run.json "build"): CPU target, widest vector ISA, compiler
   m.attr("target") = RIADA_TARGET;
@@ -455,7 +463,7 @@ NB_MODULE(RIADA_MODULE, m) {
 #if defined(RIADA_HAVE_CUDA)
     return riada::backend::cuda_unavailable();
 #else
-    return "this build has no CUDA backend (built without nvcc, or with RIADA_CUDA=OFF)";
+    return std::string("this build has no CUDA backend: ") + RIADA_CUDA_STATUS;
 #endif
   });
 #if defined(RIADA_CUDA_ARCHS)

@@ -12,8 +12,7 @@ def real():
 def pytest_collection_modifyitems(config, items):
     """Tests marked `gpu` need the CUDA backend and a device: where there is none they
     are skipped, and the reason says why (riada._core.cuda_unavailable)."""
-    why = riada._core.cuda_unavailable() if "cuda" in riada._core.backends else (
-        "this build has no CUDA backend (nvcc was not found, or RIADA_CUDA=OFF)")
+    why = riada._core.cuda_unavailable()
     if not why:
         return
     skip = pytest.mark.skip(reason=f"gpu: {why}")

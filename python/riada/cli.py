@@ -354,6 +354,16 @@ def render(run_dir: Annotated[Path, typer.Argument(help="run folder")],
     out.print(f"wrote {path}", highlight=False)
 
 
+_BUILD_KINDS = {
+    "local": "local: this CPU's flavour and the generic fallback (a source install); "
+             "`RIADA_PORTABLE=ON pip install .` builds every flavour, as `pip wheel` does",
+    "portable": "portable: every CPU flavour (a wheel that runs on any x86-64)",
+    "native": "native: one engine tuned for the build machine (RIADA_NATIVE=ON)",
+    "generic": "generic: baseline code only (this CPU architecture has no faster flavours)",
+    "custom": "custom: the flavours RIADA_FLAVORS named",
+}
+
+
 @app.command()
 def info():
     """Version, build options, backends and threads."""
@@ -361,12 +371,14 @@ def info():
     out.print(f"  real type   : {_core.real_dtype}")
     out.print(f"  engine      : flavour {_core.flavor} of {', '.join(_core.flavors_built)} (chosen for this CPU; "
               "RIADA_ISA=<flavour> forces one)", highlight=False)
+    out.print(f"  build       : {_BUILD_KINDS.get(_core.build_kind, _core.build_kind)}", highlight=False)
     out.print(f"  compiled for: {_core.target} ({_core.simd} vectors, {_core.hit_filter} hit filter), {_core.compiler}")
     omp = "" if _core.openmp else " (built without OpenMP: one thread)"
     out.print(f"  backends    : {', '.join(_core.backends)}{omp}", highlight=False)
     out.print(f"  processors  : {_core.num_procs()}, OpenMP max threads {_core.max_threads()}")
     if "cuda" not in _core.backends:
-        out.print(f"  cuda        : {_core.cuda_unavailable()}", highlight=False)
+        out.print(f"  cuda        : {_core.cuda_unavailable()}; `RIADA_CUDA=ON pip install .` builds it "
+                  "(needs nvcc)", highlight=False)
     else:
         from .backends import devices
 
