@@ -34,7 +34,7 @@ from . import __version__, _core
 from .case import Case, CaseError
 from .case.fingerprint import run_fingerprint
 from .post import front_position
-from .post.gauges import gauge_heights
+from .post.gauges import gauge_depths, gauge_lines
 from .io import PvdSeries, RunDir, TimeSeriesWriter, read_checkpoint, write_checkpoint, write_particles
 from .errors import DamagedRunFile, RunInterrupted, RunWriteError, SimulationError, write_error
 from .io.checkpoint import checkpoint_time, previous_path
@@ -108,6 +108,7 @@ class Runner:
         self.pairs: list[int] = []
         tanks = [w for w in case.walls if w.kind == "tank"]
         self.floor = float(tanks[0].lo[-1]) if tanks else None  # for front_x
+        self.gauge_lines = []
 
     # ---- bookkeeping ----
     def _meta(self, wall_s: float) -> dict:
@@ -146,7 +147,7 @@ class Runner:
     def _write_gauges(self) -> None:
         if self.gauges is None:
             return
-        h = gauge_heights(self.sim, self.case.output.gauges, self.gauge_ranges)
+        h = gauge_depths(self.sim, self.gauge_lines)
         with _writing(self.gauges.path):
             self.gauges.write(dict(zip(self.gauges.columns, [self.sim.time, *h])))
 
@@ -180,6 +181,8 @@ class Runner:
             # fluid-fluid pairs within 2h + fluid-wall pairs within r0, mean over this segment's checkpoints
             "pairs_mean": float(np.mean(self.pairs)) if self.pairs else None,
         }
+        if self.gauge_lines:  # what each gauge's depth is measured from
+            info["gauges"] = [g.as_dict() for g in self.gauge_lines]
         if write:
             with _writing(self.dir.run_json):
                 self.dir.write_info(info)
@@ -263,8 +266,7 @@ class Runner:
             with _writing(rd.probes):
                 self.probes = TimeSeriesWriter(rd.probes, ["t"] + [f"p_{p.name}" for p in out.probes])
         if out.gauges:
-            floor = self.floor if self.floor is not None else float(sim.domain[0][-1])
-            self.gauge_ranges = [g.z_range or (floor, float(sim.domain[1][-1])) for g in out.gauges]
+            self.gauge_lines = gauge_lines(sim, out.gauges)
             with _writing(rd.gauges):
                 self.gauges = TimeSeriesWriter(rd.gauges, ["t"] + [f"h_{g.name}" for g in out.gauges])
         steps0, t0 = sim.diagnostics.steps, sim.time

@@ -189,16 +189,14 @@ def test_water_levels_against_fig16(run):
     case, r = run
     assert r.gauges is not None and len(r.gauges), "the case's gauges wrote no gauges.csv"
     T = r.gauges["t"].to_numpy() * np.sqrt(G / H)
-    # the floor's surface: the first fluid layer stands dp above the floor's particles (z = 0)
-    # and each layer stands for dp of water, so 30 layers at dp 0.01 fill z = 0.005 .. 0.305
-    floor = case.walls[0].lo[-1] + 0.5 * case.physics.dp
+    # the gauges read depth above the floor's surface (run.json "gauges" says where it is)
     ref = shared_data("lobovsky2014_H300_water_levels.csv")
     Tr = ref["T"].to_numpy()
     rows, fails = [], []
     pl = plt()
     fig, axs = pl.subplots(4, 1, figsize=(8, 9), sharex=True)
     for ax, name in zip(axs, ("H1", "H2", "H3", "H4")):
-        h = (r.gauges[f"h_{name}"].to_numpy() - floor) / H
+        h = r.gauges[f"h_{name}"].to_numpy() / H
         series = {c: ref[c].to_numpy() for c in ref.columns if c.startswith(name + "_")}
         for c, v in series.items():
             ax.plot(Tr, v, color="0.5", lw=0.7, label=f"experiment {c[len(name) + 1:]}")

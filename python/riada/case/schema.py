@@ -179,16 +179,24 @@ class Probe(_Strict):
 
 
 class Gauge(_Strict):
-    """A water-height gauge (docs/theory/analysis.md "Water-height gauges"), written to
-    gauges.csv as column h_<name>: the free-surface elevation (m) on the vertical line
-    through `at`, the highest point where the SPH fluid fraction sum (m/rho) W crosses
-    0.5 (DualSPHysics' MeasureTool uses a mass threshold of the same kind)."""
+    """A water-depth gauge (docs/theory/analysis.md "Water-depth gauges"), written to
+    gauges.csv as column h_<name>: the depth of water (m) above the bed's surface on the
+    vertical line through `at`. The default reading follows the water column up from the
+    bed, as a resistive wave gauge does, so a jet passing over a dry bed reads 0;
+    kind = "highest_wet" reads the highest point where the SPH fluid fraction crosses 0.5."""
 
     name: str = Field(pattern=r"^[A-Za-z0-9_.-]+$", description="gauge name (letters, digits, _ . -)")
     at: Coords = Field(description="horizontal position (m): x in 2D, (x, y) in 3D")
-    z_range: tuple[float, float] | None = Field(
-        None, description="vertical range searched (m), [bottom, top]; default from the first tank's floor to "
-        "the domain's top. A dry gauge reads the bottom")
+    kind: Literal["column", "highest_wet"] = Field(
+        "column", description="'column': the water column connected to the bed; 'highest_wet': the highest "
+        "point where the fluid fraction crosses 0.5, a jet above a dry bed included")
+    z_range: tuple[Annotated[float, Field(ge=-MAX_COORD, le=MAX_COORD)],
+                   Annotated[float, Field(ge=-MAX_COORD, le=MAX_COORD)]] | None = Field(
+        None, description="vertical extent of the gauge (m), [bottom, top]: the bed is looked for in it, and "
+        "the line ends at its top; default the whole domain")
+    bed: Annotated[float, Field(ge=-MAX_COORD, le=MAX_COORD)] | None = Field(
+        None, description="elevation of the bed's surface (m) the depth is measured from; default the top "
+        "layer of the upward-facing wall under the gauge + dp/2 (run.json says which)")
 
     @model_validator(mode="after")
     def _range_order(self):
