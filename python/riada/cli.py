@@ -73,6 +73,8 @@ class _Reporter:
             self.bar.__exit__(*a)
 
     def __call__(self, p):
+        if p.warning:
+            (self.bar.console if self.bar else self.con).print(f"[yellow]warning:[/yellow] {p.warning}")
         d = p.diagnostics
         e = d.e_total / p.e0 if p.e0 else float("nan")
         frac = (p.t - p.t_start) / max(p.t_end - p.t_start, 1e-30)

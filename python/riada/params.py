@@ -154,7 +154,7 @@ class PhysicsParams(Model):
         None, ge=1, le=8, description="dummy walls: lattice layers behind each face, the face's own plane "
         "included; default ceil(2h/dp - 1), enough for the first fluid layer (one dp off the face)")
     dummy_p_min: float = Field(
-        0.0, description="dummy walls: floor of the wall pressure p_w (Pa); 0 = a wall never pulls on the fluid")
+        0.0, description="dummy walls: floor of the wall pressure p_w (Pa), at most 0; 0 = a wall never pulls on the fluid")
     lj_D: float = Field(5.0, ge=0, description="Lennard-Jones wall strength D (m^2/s^2), paper eq. 6")
     lj_p1: int = Field(4, ge=1, description="Lennard-Jones exponent p1")
     lj_p2: int = Field(2, ge=1, description="Lennard-Jones exponent p2")
@@ -213,6 +213,11 @@ class PhysicsParams(Model):
             raise ValueError("gravity must have 2 or 3 components")
         if self.lj_p1 <= self.lj_p2:
             raise ValueError(f"lj_p1 ({self.lj_p1}) must exceed lj_p2 ({self.lj_p2}) for a repulsive wall")
+        if self.dummy_p_min > 0:
+            raise ValueError(
+                f"dummy_p_min = {self.dummy_p_min:g} Pa: a positive floor of the wall pressure makes every dummy push "
+                "on the fluid near it even where no water presses on the wall, which puts energy into the flow (a 2D "
+                "dam break at 10 kPa reached 1.23 E0); use 0 (a wall that never pulls) or a negative value")
         if self.uses_dummies and self.density_filter == "sigma_clip":
             raise ValueError(
                 f"boundary = {self.boundary!r} does not go with density_filter = 'sigma_clip': the clip caps every "

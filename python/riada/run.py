@@ -15,7 +15,6 @@ the current state is written first). run.json says which, when and where.
 from __future__ import annotations
 
 import contextlib
-import json
 import math
 import os
 import platform
@@ -34,6 +33,7 @@ from . import __version__, _core
 from .case import Case, CaseError
 from .case.fingerprint import run_fingerprint
 from .post import front_position
+from .energy_watch import EnergyGainError, EnergyWatch, budget, energy_scale
 from .post.gauges import gauge_depths, gauge_lines
 from .io import PvdSeries, RunDir, TimeSeriesWriter, read_checkpoint, write_checkpoint, write_particles
 from .errors import DamagedRunFile, RunInterrupted, RunWriteError, SimulationError, write_error
@@ -95,6 +95,7 @@ class RunProgress:
     diagnostics: object
     e0: float
     phase: str = "run"  # "settle" while settling
+    warning: str | None = None  # a warning raised in this chunk (the energy watch), once
 
 
 class Runner:
@@ -109,11 +110,12 @@ class Runner:
         tanks = [w for w in case.walls if w.kind == "tank"]
         self.floor = float(tanks[0].lo[-1]) if tanks else None  # for front_x
         self.gauge_lines = []
+        self.warnings: list[str] = []
 
     # ---- bookkeeping ----
     def _meta(self, wall_s: float) -> dict:
         return {"fingerprint": self.fingerprint, "frame": self.frame, "wall_s": wall_s, "e0": self.e0,
-                "version": __version__}
+                "e_budget0": self.watch.e_budget0, "warnings": self.warnings, "version": __version__}
 
     def _write_frame(self) -> None:
         f = self.sim.fields_by_id()
@@ -181,6 +183,8 @@ class Runner:
             # fluid-fluid pairs within 2h + fluid-wall pairs within r0, mean over this segment's checkpoints
             "pairs_mean": float(np.mean(self.pairs)) if self.pairs else None,
         }
+        if self.warnings:
+            info["warnings"] = self.warnings
         if self.gauge_lines:  # what each gauge's depth is measured from
             info["gauges"] = [g.as_dict() for g in self.gauge_lines]
         if write:
@@ -309,9 +313,13 @@ class Runner:
                     self._write_gauges()
                 if self._due(out.checkpoint_interval):
                     self._checkpoint(wall())
+                warning = self.watch.check(d)
+                if warning:
+                    self.warnings.append(warning)
+                    self._info("running", wall(), steps0, t0)
                 if callback:
                     rate = (d.steps - steps0) * sim.n_fluid / self.segment_wall if self.segment_wall > 0 else 0.0
-                    callback(RunProgress(sim.time, t0, self.t_end, wall(), rate, d, self.e0))
+                    callback(RunProgress(sim.time, t0, self.t_end, wall(), rate, d, self.e0, warning=warning))
                 if d.n_out > case.run.max_out_fraction * sim.n_fluid:
                     f = sim.fields
                     where = np.round(f["position"][-1], 4).tolist()  # out-of-box particles sort last
@@ -322,7 +330,7 @@ class Runner:
                 if not self._due(out.interval):
                     self._write_frame()  # the state at t_end
                 self._checkpoint(wall())
-        except SimulationError as e:
+        except (SimulationError, EnergyGainError) as e:
             status, message = "failed", str(e)
         except _Escaped as e:
             status, message = "escaped", str(e)
@@ -363,6 +371,12 @@ class Runner:
         self.pvd = PvdSeries(rd.pvd)
         self.frame = 0
         self.e0 = sim.diagnostics.e_total
+        self._watch(budget(sim.diagnostics))
+
+    def _watch(self, e_budget0: float) -> None:
+        sim, r = self.sim, self.case.run
+        scale = energy_scale(e_budget0, sim.n_fluid * sim.mass, sim.params.gravity[: sim.dim], sim.domain)
+        self.watch = EnergyWatch(e_budget0, scale, r.max_energy_gain, r.stop_energy_gain)
 
     def _close_series(self) -> None:
         for f in (self.series, self.probes, self.gauges):
@@ -424,6 +438,9 @@ class Runner:
         except (ValueError, KeyError) as e:
             raise DamagedRunFile(f"{ck} does not fit the case's particles ({e})") from None
         self.e0 = meta["e0"]
+        self._watch(float(meta.get("e_budget0", self.e0)))
+        self.warnings = list(meta.get("warnings", []))
+        self.watch.warned = bool(self.warnings)
         self.frame = int(meta["frame"])
         with _writing(rd.path):
             TimeSeriesWriter.truncate_after(rd.timeseries, self.sim.time)

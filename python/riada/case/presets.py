@@ -5,7 +5,10 @@ filter that won the wall-model table (validation/README.md, session 13): dummy w
 (Adami et al. 2012) with the delta-SPH of Fourtakas et al. (2019), against the paper's
 Lennard-Jones walls with the sigma clip and mDBC, and (session 22) continuity moved by the
 XSPH velocity (`xsph_continuity`, docs/theory/xsph.md), which keeps the fluid's volume that
-plain XSPH loses (validation/README.md, "XSPH in the wall-model table"). STL walls have no
+plain XSPH loses (validation/README.md, "XSPH in the wall-model table"), and densities
+remapped at constant pressure when cs changes (`cs_keep_pressure`, docs/theory/eos.md), so
+that the sound speed's rise from cs_min puts no energy into a column compressed at cs_min
+(the demo's E/E0 1.031 -> 1.000 in its first second). STL walls have no
 dummy layers: a case with an STL wall keeps the Lennard-Jones walls and the clip
 (`preset_values`), as before session 13. ``paper`` reproduces the
 reference paper's settings: alpha = 0.01, Lennard-Jones walls D = 5, p1 = 4, p2 = 2,
@@ -18,7 +21,8 @@ against the paper, not as a recommendation. A key the case sets itself always wi
 from __future__ import annotations
 
 PRESETS: dict[str, dict] = {
-    "riada": {"boundary": "dummy_adami2012", "density_filter": "delta_sph_fourtakas2019", "xsph_continuity": True},
+    "riada": {"boundary": "dummy_adami2012", "density_filter": "delta_sph_fourtakas2019", "xsph_continuity": True,
+              "cs_keep_pressure": True},
     "paper": {
         "alpha": 0.01,
         "beta": 0.0,

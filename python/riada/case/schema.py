@@ -149,6 +149,19 @@ class Run(_Strict):
         "reruns with other perturb_seed values measure how much a result depends on round-off (with settle > 0 "
         "the noise perturbs the settling, whose velocities are then zeroed: the released state differs)")
     perturb_seed: int = Field(0, ge=0, description="seed of the perturb_velocity noise")
+    max_energy_gain: float = Field(
+        0.05, ge=0, description="energy watch: warn when E_kin + E_pot + E_elastic + E_wall, less what a correction "
+        "handed back, rises this fraction above E0 (measured from the domain's lowest point): a closed flow only "
+        "loses energy (riada/energy_watch.py)")
+    stop_energy_gain: float = Field(
+        0.3, gt=0, description="energy watch: stop the run as failed beyond this gain, keeping its last checkpoint")
+
+    @model_validator(mode="after")
+    def _energy_limits(self):
+        if self.stop_energy_gain <= self.max_energy_gain:
+            raise ValueError(f"run.stop_energy_gain ({self.stop_energy_gain:g}) must exceed run.max_energy_gain "
+                             f"({self.max_energy_gain:g}): the run warns first, then stops")
+        return self
 
 
 class Probe(_Strict):
