@@ -144,20 +144,31 @@ def run(case: Annotated[Path, typer.Argument(help="case file (TOML)")],
     raise typer.Exit(EXIT.get(info["status"], 1))
 
 
+# above this many particles `riada check` reports the estimate instead of building (a
+# build takes about 2 s per million particles; the estimate is within a few per cent)
+CHECK_BUILD_LIMIT = 2e6
+
+
 @app.command()
-def check(case: Annotated[Path, typer.Argument(help="case file (TOML)")], set_: SetOpt = None):
+def check(case: Annotated[Path, typer.Argument(help="case file (TOML)")], set_: SetOpt = None,
+          build: Annotated[Optional[bool], typer.Option(
+              "--build/--estimate", help="count the particles by building them (default: below 2 million "
+              "estimated), or report the estimate only")] = None):
     """Validate CASE and report its particle counts, without running it."""
     from .case import build_particles
     from .case.build import check_wall_probes
-    from .case.estimate import estimate
+    from .case.estimate import check_size
 
     c = _load(case, set_)
     try:
-        est = estimate(c)
+        est = check_size(c)
         out.print(escape(f"estimate before building: {est.describe()} (run.max_particles = {c.run.max_particles:.3g})"),
                   highlight=False)
-        p = build_particles(c)
-        check_wall_probes(c, p)
+        if build is None:
+            build = est.particles <= CHECK_BUILD_LIMIT
+        p = build_particles(c) if build else None
+        if p is not None:
+            check_wall_probes(c, p)
     except CaseError as e:
         _fail(e)
     t = Table(title=f"{c.name}: valid ({c.dim}D, dp = {c.physics.dp} m, preset {c.preset})")
@@ -165,17 +176,23 @@ def check(case: Annotated[Path, typer.Argument(help="case file (TOML)")], set_: 
     t.add_column("particles", justify="right")
     t.add_column("estimate", justify="right")
     t.add_column("note")
-    for i, (f, n) in enumerate(zip(c.fluid, p.fluid_counts)):
-        t.add_row(f"fluid[{i}] {f.kind}", str(n), f"{est.fluid[i]:.0f}",
-                  f"{p.removed[i]} lattice nodes carved out" if p.removed[i] else "")
-    for i, (w, n) in enumerate(zip(c.walls, p.wall_counts)):
-        t.add_row(f"walls[{i}] {w.kind}", str(n), f"{est.walls[i]:.0f}", escape(p.wall_notes[i]))
-    t.add_row("[bold]fluid total", str(len(p.fluid_pos)), f"{sum(est.fluid):.0f}", "")
-    t.add_row("[bold]walls total", str(len(p.wall_pos)), f"{sum(est.walls):.0f}", "")
-    if p.dummy_pos is not None:
-        t.add_row("[bold]dummy walls", str(len(p.dummy_pos)), f"{est.dummies:.0f}",
+    built = (lambda n: str(n)) if p is not None else (lambda n: "-")
+    for i, f in enumerate(c.fluid):
+        note = f"{p.removed[i]} lattice nodes carved out" if p is not None and p.removed[i] else ""
+        t.add_row(f"fluid[{i}] {f.kind}", built(p.fluid_counts[i] if p else 0), f"{est.fluid[i]:.0f}", note)
+    for i, w in enumerate(c.walls):
+        t.add_row(f"walls[{i}] {w.kind}", built(p.wall_counts[i] if p else 0), f"{est.walls[i]:.0f}",
+                  escape(p.wall_notes[i]) if p else "")
+    t.add_row("[bold]fluid total", built(len(p.fluid_pos) if p else 0), f"{sum(est.fluid):.0f}", "")
+    t.add_row("[bold]walls total", built(len(p.wall_pos) if p else 0), f"{sum(est.walls):.0f}", "")
+    if c.physics.uses_dummies and (p is None or p.dummy_pos is not None):
+        t.add_row("[bold]dummy walls", built(len(p.dummy_pos) if p else 0), f"{est.dummies:.0f}",
                   f"{c.physics.resolved_dummy_layers} layers behind each face (Adami et al. 2012)")
     out.print(t)
+    if p is None:
+        out.print(escape(f"counts are estimates: building {est.particles:.3g} particles takes a while; "
+                         "`riada check --build` counts them exactly (and checks the wall probes)"), highlight=False)
+        return
     lo, hi = p.domain
     out.print(escape(f"domain {lo.round(4).tolist()} .. {hi.round(4).tolist()}; t_end = {c.run.t_end} s"),
               highlight=False)

@@ -182,3 +182,48 @@ def test_the_guards_are_not_part_of_the_fingerprint():
     a = resolved_case(load_case(D2))
     b = resolved_case(load_case(D2, ["run.max_particles=1e6"]))
     assert run_fingerprint(a) == run_fingerprint(b)
+
+
+def test_a_list_where_the_preset_name_goes_names_the_key(tmp_path):
+    with pytest.raises(riada.CaseError, match=r"preset: Input should be 'riada' or 'paper'"):
+        riada.load_case(CASES / "lobovsky_h30_dp0.02.toml", ['preset=["paper"]'])
+
+
+def test_an_stl_wall_spacing_far_below_its_triangles_is_refused_before_subdividing(tmp_path):
+    """One 1 m x 1 cm strip subdivided to 0.1 mm: 14 halvings, 4^14 triangles of each of
+    its two, far more than the area / spacing^2 of a well-shaped mesh would say."""
+    trimesh = pytest.importorskip("trimesh")
+
+    strip = trimesh.Trimesh([[0.1, 0.02, 0.05], [0.9, 0.02, 0.05], [0.9, 0.03, 0.05], [0.1, 0.03, 0.05]],
+                            [[0, 1, 2], [0, 2, 3]])
+    strip.export(tmp_path / "strip.stl")
+    (tmp_path / "c.toml").write_text("""schema_version = 1
+dim = 3
+[physics]
+dp = 0.02
+cs_min = 7.0
+[run]
+t_end = 0.1
+[[walls]]
+kind = "tank"
+lo = [0.0, 0.0, 0.0]
+hi = [1.0, 0.1, 0.3]
+[[walls]]
+kind = "stl"
+file = "strip.stl"
+spacing = 0.0001
+[[fluid]]
+kind = "box"
+lo = [0.0, 0.0, 0.0]
+hi = [0.2, 0.1, 0.1]
+""")
+    case = riada.load_case(tmp_path / "c.toml")
+    with pytest.raises(riada.CaseError, match=r"more than run.max_particles .* walls\[1\].spacing = 0.0001 m; its triangles"):
+        build_particles(case)
+
+
+def test_check_of_a_case_of_millions_answers_from_the_estimate():
+    r = subprocess.run([sys.executable, "-m", "riada.cli", "check", str(CASES / "lobovsky_h30_dp0.02.toml"),
+                        "--set", "physics.dp=0.002"], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert "counts are estimates" in r.stdout and "riada check --build" in r.stdout

@@ -33,12 +33,14 @@ RUNS = {
     # that the preset can follow the wall-model table without changing this run)
     "dam_break_2d_2s": ("cases/dam_break_2d.toml",
                         ["physics.boundary=lennard_jones", "physics.density_filter=sigma_clip",
-                         "physics.xsph_continuity=false"], 2.0),
+                         "physics.xsph_continuity=false", "physics.cs_keep_pressure=false"], 2.0),
     # dummy walls with delta-SPH and alpha_vor in 2D (the other wall model); continuity
-    # with v, as stored before the preset took xsph_continuity (session 22)
+    # with v and the pressure not kept when cs changes, as stored before the preset took
+    # xsph_continuity (session 22) and cs_keep_pressure (session 27)
     "dam_break_2d_dummy_1s": ("cases/dam_break_2d.toml",
                               ["physics.boundary=dummy_adami2012", "physics.density_filter=delta_sph_molteni2009",
-                               "physics.viscosity=alpha_vor", "physics.xsph_continuity=false"], 1.0),
+                               "physics.viscosity=alpha_vor", "physics.xsph_continuity=false",
+                               "physics.cs_keep_pressure=false"], 1.0),
 }
 
 FIELDS = ("position", "velocity", "density", "vorticity", "crossed_ever")

@@ -18,7 +18,7 @@ import numpy as np
 from ..geometry import Tank, default_domain, fill_box, hydrostatic_density
 from .load import CaseError
 from .schema import Case, FluidBox, SolidBox, TankWalls, WallSTL
-from .stl import load_stl as _load_stl
+from .stl import load_stl as _load_stl, subdivision
 
 
 @dataclass
@@ -44,7 +44,9 @@ def _stl_walls(w: WallSTL, spacing: float, base: Path, where: str):
     import trimesh
 
     mesh = _load_stl(base / w.file, w.scale, where)
-    v, f = trimesh.remesh.subdivide_to_size(mesh.vertices, mesh.faces, max_edge=spacing)
+    # the halvings it takes, known in advance (the size estimate has bounded their count)
+    v, f = trimesh.remesh.subdivide_to_size(mesh.vertices, mesh.faces, max_edge=spacing,
+                                            max_iter=subdivision(mesh, spacing)[1] + 1)
     fine = trimesh.Trimesh(v, f)  # merges the vertices shared by neighbouring triangles
     nrm = np.asarray(fine.vertex_normals, float)  # outward for a consistently wound mesh
     if w.fluid_side == "inside":

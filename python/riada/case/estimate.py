@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 
 from .load import CaseError
 from .schema import Case, FluidBox, SolidBox, TankWalls
-from .stl import load_stl
+from .stl import load_stl, subdivision
 
 # bytes per particle, measured (benchmarks/RESULTS.md): the engine's buffers for the
 # fluid (the paper model, the largest), and what the build's numpy arrays peak at
@@ -85,7 +85,8 @@ def estimate(case: Case) -> Estimate:
             est.walls.append(_box_nodes(w.lo, w.hi, open_top, spacing))
             est.dummies += layers * _box_nodes(w.lo, w.hi, open_top, dp)
         else:
-            est.walls.append(2.0 * float(_stl_mesh(case, w, f"walls[{i}]").area) / spacing**2)
+            mesh = _stl_mesh(case, w, f"walls[{i}]")
+            est.walls.append(max(2.0 * float(mesh.area) / spacing**2, subdivision(mesh, spacing)[0]))
     return est
 
 
@@ -118,6 +119,20 @@ def available_memory() -> float | None:
     return avail
 
 
+def _largest(case: Case, est: Estimate) -> str:
+    """", most of them from walls[2] (spacing 0.0001 m)": the item a too-big case should change first."""
+    items = [(n, f"fluid[{i}]") for i, n in enumerate(est.fluid)] + [(n, f"walls[{i}]") for i, n in enumerate(est.walls)]
+    n, where = max(items, key=lambda x: x[0], default=(0.0, ""))
+    if not where or n < 0.5 * est.particles:
+        return ""
+    if where.startswith("walls"):
+        w = case.walls[int(where[6:-1])]
+        spacing = w.spacing or case.physics.dp / 2
+        return (f", {n:.3g} of them from {where} ({w.kind}, {where}.spacing = {spacing:g} m"
+                + ("; its triangles are subdivided until no edge exceeds the spacing" if w.kind == "stl" else "") + ")")
+    return f", {n:.3g} of them from {where}"
+
+
 def _address_space_used() -> float | None:
     try:
         with open("/proc/self/status") as fh:
@@ -139,8 +154,8 @@ def check_size(case: Case) -> Estimate:
     n, limit = est.particles, case.run.max_particles
     if not math.isfinite(n) or n > limit:
         raise CaseError(f"{case._source}: the case would make {est.describe()}, more than run.max_particles = "
-                        f"{limit:.3g}: raise physics.dp (the count grows as dp^-{case.dim}) or shrink the geometry, "
-                        "or raise run.max_particles if this machine can hold it")
+                        f"{limit:.3g}{_largest(case, est)}: raise physics.dp (the count grows as dp^-{case.dim}) or "
+                        "shrink the geometry, or raise run.max_particles if this machine can hold it")
     avail = available_memory()
     if avail is not None and est.bytes > avail:
         raise CaseError(f"{case._source}: the case would make {est.describe()}, but only {_size(avail)} are "

@@ -273,7 +273,7 @@ class Case(_Strict):
             return data
         preset = data.get("preset", "riada")
         phys = data.get("physics")
-        if isinstance(phys, dict) and preset in PRESETS:
+        if isinstance(phys, dict) and isinstance(preset, str) and preset in PRESETS:  # else the preset key's error
             merged = {**preset_values(preset, data), **phys}
             if "gravity" not in phys and data.get("dim") in (2, 3):
                 merged["gravity"] = (0.0, -9.81) if data["dim"] == 2 else (0.0, 0.0, -9.81)
