@@ -211,7 +211,6 @@ def write_report(run_dirs: list[str | Path], out: str | Path, times: list[float]
                   + ", ".join(f"`{r.path}` ({r.info.get('status', '?')})" for r in empty), ""]
     lines += [
              "## Runs (paper Tables 2-3)", "",
-             "## Runs (paper Tables 2-3)", "",
              _table(rows, [("run", "run", ""), ("dp", "dp (m)", "g"), ("fluid", "fluid particles", "d"),
                            ("boundary", "boundary particles", "d"), ("t", "simulated (s)", "g"),
                            ("steps", "steps", "d"), ("wall_s", "compute time (s)", ".1f"),
@@ -225,7 +224,10 @@ def write_report(run_dirs: list[str | Path], out: str | Path, times: list[float]
                            ("dE_int", "∫ΔE dt (J s)", ".2f"), ("impacts", "impacts", ""),
                            ("impact_times", "impact starts (s)", "")]), ""]
     lines += ["Impacts: end-wall load above 2 F_rest after a 0.05 s moving average, with hysteresis "
-              "(docs/theory/analysis.md). interactions/s = 3 stages x steps x mean pairs / compute time.", ""]
+              "(docs/theory/analysis.md); on the wall the water rests on at t = 0 nothing counts before the "
+              "front's first impact on the other end. interactions/s = 3 stages x steps x mean pairs / compute "
+              "time.", ""]
+    lines += _case_notes(every)
     for name, caption in figs:
         lines += [f"![{caption}]({name})", "", f"*{caption}*", ""]
     page = out / "report.md"
@@ -255,6 +257,24 @@ def snapshot_strip(r, times, field, view, plt):
     fig.colorbar(im, ax=axs[:, 0].tolist(), label=FIELDS[field], shrink=min(0.9, 3.0 / len(frames)), aspect=25)
     fig.suptitle(f"{_label(r)}: {view} side view", fontsize=9)
     return fig
+
+
+def _case_notes(runs) -> list[str]:
+    """What the analysis assumed of each case that is not the Lobovsky tank's."""
+    from .post.dam_break import flow_direction
+
+    notes = []
+    for r in runs:
+        walls = r.case.get("walls", [])
+        others = [f"walls[{i}] ({w.get('kind')})" for i, w in enumerate(walls) if w.get("kind") != "tank"]
+        if flow_direction(r.case) < 0:
+            notes.append(f"`{r.path.name}`: the water starts against the tank's far end (x high), so the front runs "
+                         "toward -x: front_x is its lowest x, and impacts count from the x-low wall first.")
+        if others:
+            notes.append(f"`{r.path.name}`: F_xlo and F_xhi are the loads on every wall face facing +x and -x, "
+                         f"the faces of {', '.join(others)} included: its impact count includes hits on the "
+                         "obstacle, and is not the end walls' alone.")
+    return [f"- {n}" for n in notes] + ([""] if notes else [])
 
 
 def _has_rows(r) -> bool:

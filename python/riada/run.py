@@ -33,6 +33,7 @@ from . import __version__, _core
 from .case import Case, CaseError
 from .case.fingerprint import run_fingerprint
 from .post import front_position
+from .post.dam_break import flow_direction
 from .energy_watch import EnergyGainError, EnergyWatch, budget, energy_scale
 from .post.gauges import gauge_depths, gauge_lines
 from .io import PvdSeries, RunDir, TimeSeriesWriter, read_checkpoint, write_checkpoint, write_particles
@@ -52,9 +53,11 @@ if TYPE_CHECKING:
 # elastic energy the Tait EOS holds at the row's cs, the budget's third term; e_wall, the energy the
 # Lennard-Jones walls hold, its fourth), vorticity of the last RK
 # stage (alpha_vor only, 1/s, and times dp as in the paper's Fig. 5), and the fluid
-# loads on the walls (N; 2D: per metre of width) facing +x (F_xlo: the upstream end
-# wall), -x (F_xhi: the downstream end wall) and +z (F_floor); front_x is the wave-front
-# position along x (riada.post.front_position, over the first tank's floor; empty
+# loads on every wall face (N; 2D: per metre of width) facing +x (F_xlo: the end wall at x
+# low, and any obstacle face facing +x), -x (F_xhi: the end wall at x high, and obstacle
+# faces facing -x) and +z (F_floor); front_x is the wave-front position along x
+# (riada.post.front_position, over the first tank's floor, running toward +x or -x as the
+# water starts at the low or the high end: riada.post.dam_break.flow_direction; empty
 # without a tank).
 TIMESERIES_COLUMNS = ["t", "dt", "dt_mean", "cs", "steps", "e_kin", "e_pot", "e_total", "e_injected", "e_withheld", "e_viscous", "e_lost", "e_elastic", "e_wall", "max_v", "rho_mean",
                       "rho_std", "vort_mean", "vort_max", "vort_mean_dp", "vort_max_dp", "F_xlo", "F_xhi", "F_floor",
@@ -109,6 +112,7 @@ class Runner:
         self.pairs: list[int] = []
         tanks = [w for w in case.walls if w.kind == "tank"]
         self.floor = float(tanks[0].lo[-1]) if tanks else None  # for front_x
+        self.direction = flow_direction(case.model_dump(mode="json"))  # which way front_x runs
         self.gauge_lines = []
         self.warnings: list[str] = []
 
@@ -137,7 +141,7 @@ class Runner:
         d["vort_mean_dp"], d["vort_max_dp"] = diag.vort_mean * dp, diag.vort_max * dp
         d["F_xlo"], d["F_xhi"], d["F_floor"] = diag.wall_load[0], diag.wall_load[1], diag.wall_load[2 * (dim - 1)]
         if self.floor is not None:
-            d["front_x"] = front_position(self.sim.fields["position"], dp, floor=self.floor)
+            d["front_x"] = front_position(self.sim.fields["position"], dp, floor=self.floor, direction=self.direction)
         d["wall_s"] = round(wall_s, 3)
         t_prev, steps_prev = self._last_row
         if diag.steps > steps_prev:

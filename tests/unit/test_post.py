@@ -2,9 +2,10 @@
 (hysteresis, chatter, sub-threshold pulses, merging of close rises)."""
 
 import numpy as np
+import pandas as pd
 import pytest
 
-from riada.post import count_impacts, front_position, impact_times
+from riada.post import count_impacts, front_position, impact_times, wall_impacts
 
 
 def pulses(t, centres, height=10.0, width=0.05):
@@ -138,3 +139,30 @@ def test_wall_impacts_a_burst_on_both_walls_at_once_is_not_a_front():
     assert wall_impacts(ts, F_rest=10.0, burst_window=0.0).count == 6  # rule 4 off: two more
     with pytest.raises(ValueError, match="burst_window"):
         wall_impacts(ts, F_rest=10.0, burst_window=-1.0)
+
+
+def test_a_reservoir_at_the_far_end_mirrors_front_and_impacts():
+    """The same dam break mirrored in x (the water against the x-high wall, the front
+    running toward -x): flow_direction says -1, the front is the lowest x, and the
+    impacts are counted as on the original, the resting load at t = 0 not among them."""
+    from riada.post.dam_break import flow_direction
+
+    tank = {"kind": "tank", "lo": [0.0, 0.0], "hi": [1.6, 0.6]}
+    assert flow_direction({"walls": [tank], "fluid": [{"kind": "box", "lo": [0.0, 0.0], "hi": [0.6, 0.3]}]}) == 1
+    assert flow_direction({"walls": [tank], "fluid": [{"kind": "box", "lo": [1.0, 0.0], "hi": [1.6, 0.3]}]}) == -1
+    pos = np.array([[1.0 - 0.01 * k, 0.01] for k in range(20)])
+    assert front_position(pos, 0.01, skip=2, direction=-1) == pytest.approx(0.83)
+    assert front_position(pos * [-1, 1] + [1.6, 0], 0.01, skip=2) == pytest.approx(1.6 - 0.83)
+    # loads: the column rests on the upstream wall (3 F_rest at t = 0, falling), the front hits the
+    # downstream wall at 0.5 s and comes back to the upstream one at 1.5 s
+    t = np.arange(0.0, 3.0, 0.005)
+    up = 3.0 * np.exp(-t / 0.1) + 4.0 * np.exp(-((t - 1.5) / 0.08) ** 2)
+    down = 4.0 * np.exp(-((t - 0.5) / 0.08) ** 2)
+    lobovsky = pd.DataFrame({"t": t, "F_xlo": up, "F_xhi": down})
+    mirrored = pd.DataFrame({"t": t, "F_xlo": down, "F_xhi": up})
+    a = wall_impacts(lobovsky, 1.0)
+    b = wall_impacts(mirrored, 1.0, upstream="hi")
+    assert a.count == b.count == 2
+    assert a.times_hi == b.times_lo and a.times_lo == b.times_hi and min(a.times) > 0.3
+    # counted as if the water started at x low, the resting column is an "impact" at t = 0
+    assert min(wall_impacts(mirrored, 1.0).times) < 0.1

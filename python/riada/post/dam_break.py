@@ -66,8 +66,8 @@ def smooth(t, x, window: float) -> np.ndarray:
 @dataclass
 class Impacts:
     count: int
-    times_lo: list[float]   # impact starts on the upstream wall
-    times_hi: list[float]   # ... and on the downstream wall
+    times_lo: list[float]   # impact starts on the end wall at x low (upstream in the Lobovsky tank)
+    times_hi: list[float]   # ... and on the one at x high
     F_rest: float
     high: float
     low: float
@@ -78,11 +78,26 @@ class Impacts:
         return sorted(self.times_lo + self.times_hi)
 
 
+def flow_direction(case: dict) -> int:
+    """+1 where a case's water starts in the low-x half of its first tank (the front runs
+    toward +x, the upstream wall is x low), -1 where it starts in the high-x half; from
+    the [[fluid]] boxes' centre of volume (+1 without boxes or a tank)."""
+    tanks = [w for w in case.get("walls", []) if w.get("kind") == "tank"]
+    boxes = [f for f in case.get("fluid", []) if f.get("kind") == "box"]
+    if not tanks or not boxes:
+        return 1
+    vol = [float(np.prod(np.subtract(b["hi"], b["lo"]))) for b in boxes]
+    x = sum(v * (b["lo"][0] + b["hi"][0]) / 2 for v, b in zip(vol, boxes)) / max(sum(vol), 1e-300)
+    return 1 if x <= (tanks[0]["lo"][0] + tanks[0]["hi"][0]) / 2 else -1
+
+
 def wall_impacts(ts: pd.DataFrame, F_rest: float, high: float = 2.0, low: float = 1.25, window: float = 0.05,
                  min_gap: float = 0.5, t_end: float | None = None, alternate: bool = False,
-                 burst_window: float = 0.1) -> Impacts:
+                 burst_window: float = 0.1, upstream: str = "lo") -> Impacts:
     """Impacts of the wave front on the two end walls (rules in the module doc;
-    burst_window = 0 turns rule 4 off)."""
+    burst_window = 0 turns rule 4 off). `upstream`: the end wall the water rests on at
+    t = 0, "lo" (x low, the Lobovsky tank) or "hi" (a reservoir at the far end); the
+    Impacts' lo and hi lists stay those of the walls at x low and x high."""
     if F_rest <= 0:
         raise ValueError(f"F_rest must be positive, got {F_rest}")
     if burst_window < 0:
@@ -94,8 +109,12 @@ def wall_impacts(ts: pd.DataFrame, F_rest: float, high: float = 2.0, low: float 
     if t_end is not None:
         keep = t <= t_end + 1e-9
         ts, t = ts[keep], t[keep]
-    hi = impact_times(t, smooth(t, ts["F_xhi"], window), high * F_rest, low * F_rest, min_gap)
-    lo_all = impact_times(t, smooth(t, ts["F_xlo"], window), high * F_rest, low * F_rest, min_gap)
+    if upstream not in ("lo", "hi"):
+        raise ValueError(f"upstream must be 'lo' or 'hi', got {upstream!r}")
+    down_col, up_col = ("F_xhi", "F_xlo") if upstream == "lo" else ("F_xlo", "F_xhi")
+    # below, "hi" is the downstream wall and "lo" the upstream one, whichever end each is
+    hi = impact_times(t, smooth(t, ts[down_col], window), high * F_rest, low * F_rest, min_gap)
+    lo_all = impact_times(t, smooth(t, ts[up_col], window), high * F_rest, low * F_rest, min_gap)
     first = hi[0] if hi else np.inf
     lo = [x for x in lo_all if x > first]
     bursts: list[float] = []
@@ -113,6 +132,8 @@ def wall_impacts(ts: pd.DataFrame, F_rest: float, high: float = 2.0, low: float 
                 last = wall
         hi = [x for x, w in kept if w == "hi"]
         lo = [x for x, w in kept if w == "lo"]
+    if upstream == "hi":
+        lo, hi = hi, lo
     return Impacts(len(hi) + len(lo), lo, hi, F_rest, high * F_rest, low * F_rest, bursts)
 
 
@@ -131,6 +152,7 @@ def run_impacts(run, **kw) -> Impacts:
     W = hi[1] - lo[1] if dim == 3 else 1.0
     F_rest = rest_load(n * dp**dim, L, W, float(case["physics"].get("rho0", 1000.0)),
                        abs(float(case["physics"]["gravity"][-1])))
+    kw.setdefault("upstream", "lo" if flow_direction(case) > 0 else "hi")
     return wall_impacts(run.timeseries, F_rest, **kw)
 
 
