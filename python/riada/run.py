@@ -32,9 +32,9 @@ import numpy as np
 from . import __version__, _core
 from .case import Case, CaseError
 from .case.fingerprint import run_fingerprint
+from .energy_watch import EnergyGainError, EnergyWatch, budget, energy_scale
 from .post import front_position
 from .post.dam_break import flow_direction
-from .energy_watch import EnergyGainError, EnergyWatch, budget, energy_scale
 from .post.gauges import gauge_depths, gauge_lines
 from .io import PvdSeries, RunDir, TimeSeriesWriter, read_checkpoint, write_checkpoint, write_particles
 from .errors import DamagedRunFile, RunInterrupted, RunWriteError, SimulationError, write_error
@@ -311,16 +311,17 @@ class Runner:
                 d = sim.diagnostics
                 if self._due(out.timeseries_interval) or sim.time >= self.t_end * (1 - _EPS):
                     self._write_row(wall())
+                # after the row (it shows the gain), before a snapshot or checkpoint of a state that may be bad
+                warning = self.watch.check(d)
+                if warning:
+                    self.warnings.append(warning)
+                    self._info("running", wall(), steps0, t0)
                 if self._due(out.interval):
                     self._write_frame()
                 if out.gauges and (self._due(out.gauge_interval) or sim.time >= self.t_end * (1 - _EPS)):
                     self._write_gauges()
                 if self._due(out.checkpoint_interval):
                     self._checkpoint(wall())
-                warning = self.watch.check(d)
-                if warning:
-                    self.warnings.append(warning)
-                    self._info("running", wall(), steps0, t0)
                 if callback:
                     rate = (d.steps - steps0) * sim.n_fluid / self.segment_wall if self.segment_wall > 0 else 0.0
                     callback(RunProgress(sim.time, t0, self.t_end, wall(), rate, d, self.e0, warning=warning))

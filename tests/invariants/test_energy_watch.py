@@ -32,7 +32,7 @@ def test_a_run_that_makes_energy_is_warned_then_stopped(tmp_path):
     assert rj["t"] < 0.5
     # the last good state is kept: the checkpoint before the stop reads back, from before it
     state, meta = read_checkpoint(tmp_path / "gain" / "checkpoint.h5")
-    assert state["t"] < rj["t"] + 1e-12 and np.all(np.isfinite(state["velocity"]))
+    assert state["t"] < rj["t"] and np.all(np.isfinite(state["velocity"]))
 
 
 def test_between_the_limits_it_only_warns(tmp_path):
