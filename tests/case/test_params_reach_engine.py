@@ -54,6 +54,7 @@ def test_every_value_reaches_the_engine_under_its_own_name():
     changes["shifting_max"] = 0.2
     changes["kernel_correction_lo"], changes["kernel_correction_hi"] = 0.71, 0.93  # both in [0, 1], lo < hi
     changes["tensile_eps"] = 0.3
+    changes["dummy_p_min"] = -1234.5  # at most 0 (a positive floor is refused: a wall that pushes)
     changes["viscosity"] = "alpha_vor"
     changes["density_filter"] = "delta_sph_fourtakas2019"
     changes["alpha_vor"] = {"c_min": 0.021, "c_max": 0.031, "exponent": -1.6, "alpha_low": 0.002, "slope": 2.5}

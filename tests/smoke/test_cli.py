@@ -23,7 +23,7 @@ def test_schema_lists_every_section_with_defaults():
     for key in ("`schema_version`", "`physics.dp`", "`physics.alpha`", "`walls[].open_top`", "`fluid[].velocity`",
                 "`run.t_end`", "`output.interval`", "`output.checkpoint_interval`", "`domain.lo`"):
         assert key in r.stdout, key
-    assert "| `physics.alpha` | float | 0.01 |" in r.stdout
+    assert "| `physics.alpha` | number >= 0 | 0.01 |" in r.stdout
 
 
 def test_check_reports_counts():
