@@ -36,9 +36,12 @@ def test_a_run_that_makes_energy_is_warned_then_stopped(tmp_path):
 
 
 def test_between_the_limits_it_only_warns(tmp_path):
-    info, rj = _run(tmp_path, "warn", MAKES_ENERGY + ["run.stop_energy_gain=1000"], 0.1)
+    """The start-up rise of the pressure not kept (about 1-2 % of E0 in 2D at dp 0.02) against
+    a warning limit of 0.3 %: warned once, and the run goes on to its end."""
+    sets = ["physics.dp=0.02", "physics.cs_keep_pressure=false", "run.max_energy_gain=0.003"]
+    info, rj = _run(tmp_path, "warn", sets, 0.3)
     assert info["status"] == "finished"
-    assert len(rj["warnings"]) == 1
+    assert len(rj["warnings"]) == 1 and "above E0" in rj["warnings"][0]
 
 
 @pytest.mark.parametrize("case, t_end", [("dam_break_2d.toml", 0.5), ("lobovsky_h30_dp0.02.toml", 0.3)])
