@@ -74,7 +74,7 @@ class _Reporter:
 
     def __call__(self, p):
         if p.warning:
-            (self.bar.console if self.bar else self.con).print(f"[yellow]warning:[/yellow] {p.warning}")
+            (self.bar.console if self.bar else self.con).print(f"[yellow]warning:[/yellow] {escape(p.warning)}")
         d = p.diagnostics
         e = d.e_total / p.e0 if p.e0 else float("nan")
         frac = (p.t - p.t_start) / max(p.t_end - p.t_start, 1e-30)
@@ -176,17 +176,19 @@ def check(case: Annotated[Path, typer.Argument(help="case file (TOML)")], set_: 
     t.add_column("particles", justify="right")
     t.add_column("estimate", justify="right")
     t.add_column("note")
-    built = (lambda n: str(n)) if p is not None else (lambda n: "-")
+    def built(get):  # the built count, or "-" where only the estimate was made
+        return str(get(p)) if p is not None else "-"
+
     for i, f in enumerate(c.fluid):
         note = f"{p.removed[i]} lattice nodes carved out" if p is not None and p.removed[i] else ""
-        t.add_row(f"fluid[{i}] {f.kind}", built(p.fluid_counts[i] if p else 0), f"{est.fluid[i]:.0f}", note)
+        t.add_row(f"fluid[{i}] {f.kind}", built(lambda q: q.fluid_counts[i]), f"{est.fluid[i]:.0f}", note)
     for i, w in enumerate(c.walls):
-        t.add_row(f"walls[{i}] {w.kind}", built(p.wall_counts[i] if p else 0), f"{est.walls[i]:.0f}",
-                  escape(p.wall_notes[i]) if p else "")
-    t.add_row("[bold]fluid total", built(len(p.fluid_pos) if p else 0), f"{sum(est.fluid):.0f}", "")
-    t.add_row("[bold]walls total", built(len(p.wall_pos) if p else 0), f"{sum(est.walls):.0f}", "")
+        t.add_row(f"walls[{i}] {w.kind}", built(lambda q: q.wall_counts[i]), f"{est.walls[i]:.0f}",
+                  escape(p.wall_notes[i]) if p is not None else "")
+    t.add_row("[bold]fluid total", built(lambda q: len(q.fluid_pos)), f"{sum(est.fluid):.0f}", "")
+    t.add_row("[bold]walls total", built(lambda q: len(q.wall_pos)), f"{sum(est.walls):.0f}", "")
     if c.physics.uses_dummies and (p is None or p.dummy_pos is not None):
-        t.add_row("[bold]dummy walls", built(len(p.dummy_pos) if p else 0), f"{est.dummies:.0f}",
+        t.add_row("[bold]dummy walls", built(lambda q: len(q.dummy_pos)), f"{est.dummies:.0f}",
                   f"{c.physics.resolved_dummy_layers} layers behind each face (Adami et al. 2012)")
     out.print(t)
     if p is None:

@@ -120,17 +120,20 @@ def available_memory() -> float | None:
 
 
 def _largest(case: Case, est: Estimate) -> str:
-    """", most of them from walls[2] (spacing 0.0001 m)": the item a too-big case should change first."""
-    items = [(n, f"fluid[{i}]") for i, n in enumerate(est.fluid)] + [(n, f"walls[{i}]") for i, n in enumerate(est.walls)]
-    n, where = max(items, key=lambda x: x[0], default=(0.0, ""))
-    if not where or n < 0.5 * est.particles:
+    """", 1.2e+08 of them from walls[2] (...)": the item a too-big case should change first."""
+    items = [(n, "fluid", i) for i, n in enumerate(est.fluid)] + [(n, "walls", i) for i, n in enumerate(est.walls)]
+    if not items:
         return ""
-    if where.startswith("walls"):
-        w = case.walls[int(where[6:-1])]
-        spacing = w.spacing or case.physics.dp / 2
-        return (f", {n:.3g} of them from {where} ({w.kind}, {where}.spacing = {spacing:g} m"
-                + ("; its triangles are subdivided until no edge exceeds the spacing" if w.kind == "stl" else "") + ")")
-    return f", {n:.3g} of them from {where}"
+    n, table, i = max(items, key=lambda x: x[0])
+    if n < 0.5 * est.particles:
+        return ""
+    where = f"{table}[{i}]"
+    if table == "fluid":
+        return f", {n:.3g} of them from {where}"
+    w = case.walls[i]
+    spacing = w.spacing or case.physics.dp / 2
+    why = "; its triangles are subdivided until no edge exceeds the spacing" if w.kind == "stl" else ""
+    return f", {n:.3g} of them from {where} ({w.kind}, {where}.spacing = {spacing:g} m{why})"
 
 
 def _address_space_used() -> float | None:
