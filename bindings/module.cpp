@@ -214,6 +214,8 @@ void bind_solver(nb::module_& m, const char* name) {
       .def("set_viscous_heat", &S::set_viscous_heat, "e"_a)
       .def_prop_ro("numerical_loss", &S::numerical_loss)
       .def("set_numerical_loss", &S::set_numerical_loss, "e"_a)
+      .def_prop_ro("periodic_energy", &S::periodic_energy)
+      .def("set_periodic_energy", &S::set_periodic_energy, "e"_a)
       .def(
           "set_probes",
           [](S& s, InReal2 pts, double interval, double S_min, std::vector<int> kinds, std::vector<double> radius,
@@ -426,7 +428,15 @@ NB_MODULE(RIADA_MODULE, m) {
           [](P& p, std::vector<double> v) {
             if (v.size() != 3) throw std::invalid_argument("domain_hi needs 3 components");
             for (int i = 0; i < 3; ++i) p.domain_hi[i] = v[i];
-          });
+          })
+      .def_rw("periodic", &P::periodic, "bit d set: axis d of the domain box wraps")
+      .def_prop_rw(
+          "periodic_shift",
+          [](P& p) { return std::vector<double>(&p.periodic_shift[0][0], &p.periodic_shift[0][0] + 9); },
+          [](P& p, std::vector<double> v) {
+            if (v.size() != 9) throw std::invalid_argument("periodic_shift needs 3 x 3 components (row d: axis d's)");
+            for (int i = 0; i < 9; ++i) (&p.periodic_shift[0][0])[i] = v[i];
+          }, "row d: what crossing periodic axis d adds to the other coordinates (m)");
 
   // one submodule per backend, the same Solver classes in each (backend/concept.hpp)
   std::vector<std::string> backends;

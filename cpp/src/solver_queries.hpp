@@ -68,17 +68,19 @@ std::int64_t Solver<Dim, Kernel, B>::count_pairs() {
         int c[Dim] = {};
         g.coords(ra, c);
         std::int64_t cnt = 0;
-        neighbors::for_each_neighbor_run(g, cs, c, [&](Index b0, Index b1) {
-          for (Index b = b0; b < b1; ++b)
-            if (b != a && norm2(ra - particles::load<Dim>(pos, n, b)) < supp2) ++cnt;
+        neighbors::for_each_image(g, ra, c, [&](const Vec<Dim>& q, const int* cq) {
+          neighbors::for_each_neighbor_run(g, cs, cq, [&](Index b0, Index b1) {
+            for (Index b = b0; b < b1; ++b)
+              if (b != a && norm2(q - particles::load<Dim>(pos, n, b)) < supp2) ++cnt;
+          });
+          if (dummy.n > 0)  // dummy walls: their pairs within 2h, as the gather makes them
+            neighbors::for_each_neighbor_run(g, ds, cq, [&](Index b0, Index b1) {
+              for (Index b = b0; b < b1; ++b)
+                if (norm2(q - dummy.r(b)) < supp2) ++cnt;
+            });
         });
         neighbors::for_each_wall_within<typename B::Walk>(g, ws, wall, ra, c, r02,
                                                           [&](Index, const Vec<Dim>&, Real) { ++cnt; });
-        if (dummy.n > 0)  // dummy walls: their pairs within 2h, as the gather makes them
-          neighbors::for_each_neighbor_run(g, ds, c, [&](Index b0, Index b1) {
-            for (Index b = b0; b < b1; ++b)
-              if (norm2(ra - dummy.r(b)) < supp2) ++cnt;
-          });
         return cnt;
       },
       RIADA_LAMBDA(std::int64_t x, std::int64_t y) { return x + y; });

@@ -15,6 +15,7 @@
 #include "riada/integrators/time_step.hpp"
 #include "riada/integrators/tvd_rk3_shu_osher1988.hpp"
 #include "riada/physics/eos.hpp"
+#include "riada/physics/laminar.hpp"
 #include "riada/physics/thermo_correction.hpp"
 
 namespace riada {
@@ -46,6 +47,17 @@ Solver<Dim, Kernel, B>::Solver(const SolverParams& p, std::vector<Real> fluid_po
   require(wall_normal.size() == wall_pos.size(), "wall normals: one per wall particle");
 
   grid_ = neighbors::CellGrid<Dim>::make(p.domain_lo, p.domain_hi, 2.0 * p.h() * p.cell_factor);
+  require(p.periodic >= 0 && p.periodic < (1 << Dim), "periodic: a bit per axis of the run, no more");
+  grid_.periodic = static_cast<unsigned>(p.periodic);
+  for (int d = 0; d < Dim; ++d) {
+    if (!((p.periodic >> d) & 1)) continue;
+    // two cells per period: a neighbour is then within reach of a particle or of one of
+    // its images, never both (neighbors/cell_grid.hpp)
+    require(p.domain_hi[d] - p.domain_lo[d] >= 2.0 * grid_.cell,
+            "a periodic axis must span at least two cells (4h) of the domain box");
+    for (int e = 0; e < Dim; ++e)
+      grid_.period[d][e] = static_cast<Real>(e == d ? p.domain_hi[d] - p.domain_lo[d] : p.periodic_shift[d][e]);
+  }
   clk_.mass = p.rho0 * std::pow(p.dp, Dim);
   fl_.init(std::move(fluid_pos), std::move(fluid_vel), std::move(fluid_rho), p.rho0, grid_.ncells);
   ensure_buffers();
@@ -131,6 +143,7 @@ double Solver<Dim, Kernel, B>::stable_dt(double dt_cap) {
         RIADA_LAMBDA(double x, double y) { return x > y ? x : y; });
   }
   double dt = integrators::time_step(p_.h(), clk_.cs, alpha_max_, std::sqrt(max_a2), p_.C_cv, p_.C_f, max_s);
+  if (p_.nu > 0) dt = std::min(dt, physics::kLaminarDtCoef * p_.h() * p_.h() / p_.nu);  // physics/laminar.hpp
   if (!(dt >= p_.dt_min)) {
     std::ostringstream s;
     s << "time step collapsed to " << dt << " s (floor dt_min = " << p_.dt_min << " s) at t = " << clk_.t
@@ -206,7 +219,7 @@ Status Solver<Dim, Kernel, B>::restore_last_good(double dt, const solver::Clock&
     s << ") m";
   }
   diag_.message = s.str();
-  fl_.restore_base();
+  fl_.restore_base();  // pos0 was wrapped with pos: e_periodic keeps what the step's wraps booked
   clk_.delta_e = before.delta_e;
   clk_.e_withheld = before.e_withheld;
   clk_.e_viscous = before.e_viscous;

@@ -21,11 +21,16 @@ void Solver<Dim, Kernel, B>::compute_stage_fields() {
   const Real* rho = fl_.rho.data();
   Real* out = fl_.prho2.data();
   B::parallel_for(fl_.n_active, RIADA_LAMBDA(std::int64_t i) { out[i] = physics::p_over_rho2(eos.pressure(rho[i]), rho[i]); });
+  // the laminar viscosity's no-slip dummy velocities, found in the same walk as p_w
+  const bool no_slip = bd_.nd > 0 && p_.nu > 0;
+  if (no_slip && bd_.dvel.empty()) bd_.dvel.assign(static_cast<std::size_t>(Dim) * bd_.nd, Real(0));
   if (bd_.nd > 0 && p_.boundary == Boundary::mdbc_english2022) {  // rho_w, p_w at the ghost nodes
-    const auto dw = ctx.mdbc_density();
+    auto dw = ctx.mdbc_density();
+    if (no_slip) dw.vel_out = bd_.dvel.data();
     B::parallel_for(bd_.nd, RIADA_LAMBDA(std::int64_t w) { dw(static_cast<Index>(w)); });
   } else if (bd_.nd > 0) {  // dummy walls: p_w from the fluid of this stage (the cell lists are fresh)
-    const auto dw = ctx.dummy_pressure();
+    auto dw = ctx.dummy_pressure();
+    if (no_slip) dw.vel_out = bd_.dvel.data();
     B::parallel_for(bd_.nd, RIADA_LAMBDA(std::int64_t w) { dw(static_cast<Index>(w)); });
   }
   alpha_max_ = p_.alpha;
@@ -62,8 +67,11 @@ void Solver<Dim, Kernel, B>::gather_rates(bool wall_check, bool shift, bool vort
   f.delta = physics::DeltaSPHMolteni2009::make(Real(p_.delta), h, Real(clk_.cs));
   f.use_delta = p_.density_filter == DensityFilter::delta_sph_molteni2009 ||
                 p_.density_filter == DensityFilter::delta_sph_fourtakas2019;
-  if (p_.density_filter == DensityFilter::delta_sph_fourtakas2019)  // hydrostatic part left out (density.hpp)
-    for (int d = 0; d < Dim; ++d) f.delta.g_over_cs2[d] = Real(p_.rho0 * p_.gravity[d] / (clk_.cs * clk_.cs));
+  // hydrostatic part left out (density.hpp); along a periodic axis the density is periodic
+  // and the body force's share there is no hydrostatic gradient (shear balances it)
+  if (p_.density_filter == DensityFilter::delta_sph_fourtakas2019)
+    for (int d = 0; d < Dim; ++d)
+      f.delta.g_over_cs2[d] = (grid_.periodic >> d) & 1u ? Real(0) : Real(p_.rho0 * p_.gravity[d] / (clk_.cs * clk_.cs));
   f.lj = ctx.lj;
   f.grid = grid_;
   f.cell_start = ctx.cell_start;
@@ -97,6 +105,11 @@ void Solver<Dim, Kernel, B>::gather_rates(bool wall_check, bool shift, bool vort
   f.inv_C_ac2 = p_.C_ac > 0 ? Real(1.0 / (p_.C_ac * p_.C_ac)) : Real(0);
   f.behind = wall_check ? fl_.behind.data() : nullptr;
   f.dudt_heat = p_.correction_kind == CorrectionKind::dissipation;
+  f.laminar = physics::LaminarMorris1997::make(Real(p_.nu), h, Real(p_.eta2_factor));
+  // the extras' dummy pair reads a velocity per dummy (the laminar term's; zeros while
+  // no laminar viscosity is on, when its factor is 0)
+  if (f.features().extras && bd_.nd > 0 && bd_.dvel.empty()) bd_.dvel.assign(static_cast<std::size_t>(Dim) * bd_.nd, Real(0));
+  f.dummy_vel = bd_.dvel.empty() ? nullptr : bd_.dvel.data();
   ++gather_passes_[walk_ == backend::GatherWalk::direct ? 0 : 1];
   B::gather_rates(f, fl_.n_active, walk_);
   // behind-wall flags of this state -> ids that ever crossed; inactive (out-of-box)
@@ -253,7 +266,9 @@ void Solver<Dim, Kernel, B>::hand_to_flow(double dE, solver::Sums e) {
 
 template <int Dim, class Kernel, backend::Backend B>
 solver::Sums Solver<Dim, Kernel, B>::mechanical_energy() {
-  return solver::mechanical_energy(fl_, clk_.mass, p_.gravity);
+  solver::Sums e = solver::mechanical_energy(fl_, clk_.mass, p_.gravity);
+  e.b += clk_.e_periodic;  // E_pot continuous across periodic wraps
+  return e;
 }
 
 template <int Dim, class Kernel, backend::Backend B>

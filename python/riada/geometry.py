@@ -44,29 +44,51 @@ def fill_box(lo, hi, dp: float, origin=None) -> np.ndarray:
     return np.stack([m.ravel() for m in mesh], axis=1)
 
 
+FACE_NAMES = {2: ("x", "z"), 3: ("x", "y", "z")}  # the axes' names: 2D runs in the x-z plane
+
+
+def face_name(axis: int, side: int, dim: int) -> str:
+    """"x-" for the lower face of axis 0, "z+" for the upper face of the last axis."""
+    return FACE_NAMES[dim][axis] + ("-" if side == 0 else "+")
+
+
+def parse_face(name: str, dim: int) -> tuple[int, int]:
+    """(axis, side) of a face name such as "x-" or "z+"; ValueError naming the choices."""
+    names = {face_name(d, s, dim): (d, s) for d in range(dim) for s in (0, 1)}
+    if name not in names:
+        raise ValueError(f"{name!r} is not a face of a {dim}D box: one of {', '.join(names)}")
+    return names[name]
+
+
 @dataclass(frozen=True)
 class Tank:
-    """A rectangular tank: inner box [lo, hi], walls on its faces, top open or closed."""
+    """A rectangular tank: inner box [lo, hi], walls on its faces but the open ones.
+    `open_top` leaves the top face (the last axis' upper one) open; `open` names more
+    open faces as (axis, side) pairs, side 0 the lower face: the ends of a channel that
+    is periodic along them, or where water enters and leaves."""
 
     lo: tuple[float, ...]
     hi: tuple[float, ...]
     open_top: bool = True
+    open: frozenset = frozenset()
 
     @property
     def dim(self) -> int:
         return len(self.lo)
+
+    def is_open(self, axis: int, side: int) -> bool:
+        return (axis, side) in self.open or (self.open_top and axis == self.dim - 1 and side == 1)
 
     def snapped(self, dp: float) -> "Tank":
         """The same tank with each size rounded up to a whole number of dp, so that
         its walls lie on the fluid lattice."""
         lo, hi = np.asarray(self.lo, float), np.asarray(self.hi, float)
         n = np.ceil((hi - lo) / dp - _TOL)
-        return Tank(tuple(lo), tuple(lo + n * dp), self.open_top)
+        return Tank(tuple(lo), tuple(lo + n * dp), self.open_top, self.open)
 
     def _faces(self):
         """(axis, side) of every wall face; side 0 = lower face, 1 = upper face."""
-        top = self.dim - 1
-        return [(d, s) for d in range(self.dim) for s in (0, 1) if not (self.open_top and d == top and s == 1)]
+        return [(d, s) for d in range(self.dim) for s in (0, 1) if not self.is_open(d, s)]
 
     def wall_particles(self, spacing: float) -> tuple[np.ndarray, np.ndarray]:
         """Boundary particles on the wall faces at (at most) `spacing`, with unit
@@ -98,19 +120,23 @@ class Tank:
         point of the inner box). Use it on a tank snapped to dp."""
         lo, hi = np.asarray(self.lo, float), np.asarray(self.hi, float)
         pad = (layers - 1) * dp
-        top = hi + pad + 0.5 * dp
-        if self.open_top:
-            top[-1] = hi[-1] + 0.5 * dp  # the side walls end at the top plane
-        pts = fill_box(lo - pad - 0.5 * dp, top, dp, origin=lo)
+        # behind a closed face the layers; at an open one the walls end on its plane
+        bottom = np.array([lo[d] - (0.5 * dp if self.is_open(d, 0) else pad + 0.5 * dp) for d in range(self.dim)])
+        top = np.array([hi[d] + (0.5 * dp if self.is_open(d, 1) else pad + 0.5 * dp) for d in range(self.dim)])
+        pts = fill_box(bottom, top, dp, origin=lo)
         on_face = np.zeros((len(pts), self.dim))
         for axis, side in self._faces():
             plane = (lo if side == 0 else hi)[axis]
             near = np.abs(pts[:, axis] - plane) <= _TOL * dp
             on_face[near, axis] += 1.0 if side == 0 else -1.0
-        inside = np.all((pts > lo + _TOL * dp) & (pts < hi - _TOL * dp), axis=1)
-        if self.open_top:  # the open top plane is no face: nodes on it inside the walls are not dummies
-            on_top = np.abs(pts[:, -1] - hi[-1]) <= _TOL * dp
-            inside |= on_top & np.all((pts[:, :-1] > lo[:-1] + _TOL * dp) & (pts[:, :-1] < hi[:-1] - _TOL * dp), axis=1)
+        strictly = (pts > lo + _TOL * dp) & (pts < hi - _TOL * dp)
+        inside = np.all(strictly, axis=1)
+        for axis in range(self.dim):  # an open face's plane is no face: nodes on it inside the walls are not dummies
+            for side in (0, 1):
+                if self.is_open(axis, side):
+                    on = np.abs(pts[:, axis] - (lo if side == 0 else hi)[axis]) <= _TOL * dp
+                    others = np.all(np.delete(strictly, axis, axis=1), axis=1)
+                    inside |= on & others
         keep = ~inside
         pts, on_face = pts[keep], on_face[keep]
         nrm = np.clip(pts, lo, hi) - pts  # behind a face: towards the box
@@ -126,8 +152,11 @@ class Tank:
         Behind a face that is a mirror along the face's normal; behind an edge or a
         corner, through the edge or corner point of the interface."""
         lo, hi = np.asarray(self.lo, float) + 0.5 * dp, np.asarray(self.hi, float) - 0.5 * dp
-        if self.open_top:
-            hi[-1] = np.inf  # no interface above: the side walls mirror sideways only
+        for d in range(self.dim):  # no interface beyond an open face: the walls mirror across the others only
+            if self.is_open(d, 0):
+                lo[d] = -np.inf
+            if self.is_open(d, 1):
+                hi[d] = np.inf
         points = np.asarray(points, float)
         return 2.0 * np.clip(points, lo, hi) - points
 

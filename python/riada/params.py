@@ -107,6 +107,9 @@ class PhysicsParams(Model):
     viscosity: Literal["constant", "alpha_vor"] = Field(
         "constant", description="artificial viscosity coefficient: 'constant' alpha, or 'alpha_vor' (per particle "
         "from its vorticity, paper eqs. 10-14)")
+    nu: float = Field(0.0, ge=0, le=1.0, description="kinematic viscosity (m^2/s) of the laminar viscous term "
+                      "(Morris et al. 1997; water 1e-6), beside the artificial one; 0: off. Dummy walls are "
+                      "no-slip for it; the time step keeps dt <= 0.125 h^2 / nu")
     alpha_vor: AlphaVorParams = Field(default_factory=AlphaVorParams, description="alpha_vor constants")
     correction: CorrectionParams = Field(default_factory=CorrectionParams,
                                          description="thermodynamic correction U_corr (paper eq. 18)")

@@ -26,6 +26,7 @@ _BOOKS = (("e_injected", "injected_energy", "set_injected_energy", 0.0),
           ("e_withheld", "withheld_energy", "set_withheld_energy", 0.0),
           ("e_viscous", "viscous_heat", "set_viscous_heat", 0.0),
           ("e_lost", "numerical_loss", "set_numerical_loss", 0.0),
+          ("e_periodic", "periodic_energy", "set_periodic_energy", 0.0),
           ("e_bound", "energy_bound", "set_energy_bound", float("nan")))
 
 
@@ -69,6 +70,28 @@ class Diagnostics:
         return d
 
 
+def _periodic(spec, dim: int) -> tuple[int, list[float]]:
+    """(bit mask, row-major 3 x 3 shifts) of Simulation's `periodic` argument; the
+    (mask, shifts) pair of case/periodic.py passes through."""
+    if spec is None:
+        return 0, [0.0] * 9
+    if isinstance(spec, tuple) and len(spec) == 2 and isinstance(spec[0], int) and not isinstance(spec[1], int):
+        return spec[0], list(map(float, spec[1]))
+    items = spec.items() if isinstance(spec, dict) else ((a, None) for a in spec)
+    mask, shift = 0, np.zeros((3, 3))
+    for a, v in items:
+        if not isinstance(a, (int, np.integer)) or not 0 <= a < dim:
+            raise ValueError(f"periodic: {a!r} is not an axis index of a {dim}D run (0..{dim - 1})")
+        mask |= 1 << int(a)
+        if v is not None:
+            v = np.asarray(v, float)
+            if v.shape != (dim,) or not np.all(np.isfinite(v)):
+                raise ValueError(f"periodic[{a}]: the shift needs {dim} finite numbers, got {v.tolist()}")
+            shift[a, :dim] = v
+            shift[a, a] = 0.0
+    return mask, shift.ravel().tolist()
+
+
 def _soa(a, dim: int, n: int, what: str) -> np.ndarray:
     a = np.asarray(a, dtype=float)
     if a.shape != (n, dim):
@@ -92,6 +115,9 @@ class Simulation:
     fluid_vel : (n, dim) initial velocities (default zero)
     fluid_rho : (n,) initial densities (default rho0)
     domain : (lo, hi) of the box particles must stay in (default: `default_domain`)
+    periodic : axes along which the domain is one period (docs/theory/periodic.md):
+        a list of axis indices, or a dict {axis: shift} whose shift (dim numbers) is what
+        crossing that axis from lo to hi adds to the other coordinates
     threads : OpenMP threads for this simulation's calls (default: all processors)
     backend : where the engine runs (riada.backends): "cpu" (the OpenMP backend, or
         "serial": one thread, the same bits) or "cuda" (one NVIDIA GPU); default:
@@ -100,7 +126,7 @@ class Simulation:
 
     def __init__(self, fluid_pos, wall_pos, wall_normal, params: PhysicsParams, fluid_vel=None, fluid_rho=None,
                  domain=None, threads: int | None = None, dummy_pos=None, dummy_normal=None,
-                 backend: str | None = None, dummy_ghost=None):
+                 backend: str | None = None, dummy_ghost=None, periodic=None):
         backend = _backends.resolve(backend)  # one that cannot run here is refused before anything else
         fluid_pos = np.asarray(fluid_pos, dtype=float)
         if fluid_pos.ndim != 2 or fluid_pos.shape[1] not in (2, 3):
@@ -141,10 +167,11 @@ class Simulation:
         self.params = params
         self.dim = dim
         self.domain = (lo, hi)
+        self.periodic = _periodic(periodic, dim)
         self.backend = backend
         cls = getattr(getattr(_core, backend), f"Solver{dim}D_{params.kernel}")
         self._solver = cls(
-            params.to_core(dim, lo, hi),
+            self._core_params(params),
             _soa(fluid_pos, dim, n, "fluid_pos"),
             _soa(fluid_vel, dim, n, "fluid_vel"),
             np.ascontiguousarray(fluid_rho, dtype=_REAL),
@@ -170,6 +197,12 @@ class Simulation:
         self._diag = self._read_diagnostics()
         self.case = None  # set by from_case
 
+    def _core_params(self, params: PhysicsParams):
+        """The engine's SolverParams: the physics, the domain box and its periodic axes."""
+        p = params.to_core(self.dim, *self.domain)
+        p.periodic, p.periodic_shift = self.periodic
+        return p
+
     @classmethod
     def from_case(cls, case, threads: int | None = None, backend: str | None = None) -> "Simulation":
         """Build the particles of a `riada.case.Case` (see `riada.load_case`) and the
@@ -185,7 +218,7 @@ class Simulation:
             sim = cls(p.fluid_pos, p.wall_pos, p.wall_normal, case.physics, fluid_vel=p.fluid_vel,
                       fluid_rho=p.fluid_rho, domain=p.domain, threads=threads or case.run.threads,
                       dummy_pos=p.dummy_pos, dummy_normal=p.dummy_normal, backend=backend,
-                      dummy_ghost=p.dummy_ghost)
+                      dummy_ghost=p.dummy_ghost, periodic=p.periodic)
         except ValueError as e:
             raise CaseError(f"case {case.name!r}: {e}") from None
         sim.case = case
@@ -234,7 +267,7 @@ class Simulation:
         if fixed:
             raise ValueError(f"cannot change {sorted(fixed)} of a running simulation")
         params = PhysicsParams(**{**self.params.model_dump(), **changes})  # validates, rejects unknown keys
-        self._solver.set_params(params.to_core(self.dim, *self.domain))
+        self._solver.set_params(self._core_params(params))
         self.params = params
         self._diag = self._read_diagnostics()
 

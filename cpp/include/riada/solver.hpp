@@ -83,6 +83,8 @@ class Solver {
   void set_viscous_heat(double e) { clk_.e_viscous = e, ++version_; }
   double numerical_loss() const { return clk_.e_lost; }  // loss kind: the fluid's numerical loss since t = 0 (J)
   void set_numerical_loss(double e) { clk_.e_lost = e, ++version_; }
+  double periodic_energy() const { return clk_.e_periodic; }  // periodic axes: E_pot the wraps moved (J)
+  void set_periodic_energy(double e) { clk_.e_periodic = e, ++version_; }
   // Pressure probes (solver/probes.hpp): k points (Dim blocks of k); kinds[j] = 0 (or
   // kinds empty): the SPH interpolation, 1: a wall patch of radius[j] whose particles
   // each stand for wall_spacing[j]^(Dim-1) of wall; normals (Dim blocks of k, may be
@@ -130,7 +132,16 @@ class Solver {
   using Ctx = solver::Context<Dim, Kernel, typename B::Walk>;
   Ctx context() { return Ctx::make(p_, grid_, fl_, bd_, clk_.cs, clk_.mass); }
   bool dummy_walls() const { return p_.boundary != Boundary::lennard_jones; }  // a model with dummies
-  void sort_fluid() { fl_.sort(grid_); }
+  void sort_fluid() {
+    const std::array<std::int64_t, 3> net = fl_.wrap(grid_);  // periodic axes: back into the box first
+    for (int d = 0; d < Dim; ++d)
+      if (net[d] != 0) {
+        double gp = 0.0;
+        for (int e = 0; e < Dim; ++e) gp += p_.gravity[e] * double(grid_.period[d][e]);
+        clk_.e_periodic += clk_.mass * double(net[d]) * gp;
+      }
+    fl_.sort(grid_);
+  }
   void compute_stage_fields();  // p/rho^2, dummy p_w and, with alpha_vor, alpha from the lagged vorticity
   void gather_rates(bool wall_check, bool shift = false, bool vort = false);
   void apply_correction(double dt, double e_start);  // e_start: the loss kind's energy at the step's start

@@ -15,7 +15,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..geometry import Tank, default_domain, fill_box, hydrostatic_density
+from ..geometry import Tank, default_domain, fill_box, hydrostatic_density, parse_face
+from . import periodic
 from .load import CaseError
 from .schema import Case, FluidBox, SolidBox, TankWalls, WallSTL
 from .stl import load_stl as _load_stl, subdivision
@@ -34,6 +35,7 @@ class Particles:
     dummy_pos: np.ndarray | None = None     # physics.boundary = "dummy_adami2012": dummy wall particles
     dummy_normal: np.ndarray | None = None
     dummy_ghost: np.ndarray | None = None   # physics.boundary = "mdbc_english2022": each dummy's ghost node
+    periodic: tuple[int, list[float]] = (0, [0.0] * 9)  # domain.periodic for the engine (case/periodic.py)
     fluid_counts: list[int] = field(default_factory=list)   # per [[fluid]] table
     wall_counts: list[int] = field(default_factory=list)    # per [[walls]] table
     removed: list[int] = field(default_factory=list)        # fluid nodes carved out, per [[fluid]]
@@ -112,8 +114,8 @@ def _build(case: Case) -> Particles:
     p = case.physics
     dp, dim = p.dp, case.dim
     base = case._base_dir
-    tanks = [(i, Tank(tuple(w.lo), tuple(w.hi), w.open_top).snapped(dp)) for i, w in enumerate(case.walls)
-             if isinstance(w, TankWalls)]
+    tanks = [(i, Tank(tuple(w.lo), tuple(w.hi), w.open_top, frozenset(parse_face(f, dim) for f in w.open)).snapped(dp))
+             for i, w in enumerate(case.walls) if isinstance(w, TankWalls)]
     if tanks:
         origin = np.asarray(tanks[0][1].lo, float)
     elif case.domain.lo is not None:
@@ -143,6 +145,10 @@ def _build(case: Case) -> Particles:
                     raise CaseError(f"walls[{i}].file: {w.file} is not a closed surface, so its inside is not "
                                     "defined; close it, or set fluid_side = 'inside' for a vessel")
                 stl_solids.append(mesh)
+        if case.domain.periodic:  # into one period; a node reached from both ends once
+            pos, nrm = periodic.wrap(case, pos, nrm)[0], nrm
+            keep = periodic.unique_rows(pos, 1e-3 * spacing)
+            pos, nrm = pos[keep], nrm[keep]
         wall_pos.append(pos)
         wall_nrm.append(nrm)
         wall_counts.append(len(pos))
@@ -170,6 +176,8 @@ def _build(case: Case) -> Particles:
             lo, hi = mesh.bounds
             pts = fill_box(lo, hi, dp, origin=origin)
             pts = pts[mesh.contains(pts)] if len(pts) else pts
+        if case.domain.periodic and len(pts):  # the lattice node on hi is the one on lo
+            pts = periodic.wrap(case, pts)[0]
         n0 = len(pts)
         if tanks and n0:
             inside = np.zeros(n0, bool)
@@ -236,7 +244,7 @@ def _build(case: Case) -> Particles:
         rng = np.random.default_rng(case.run.perturb_seed)
         fluid_vel = fluid_vel + rng.uniform(-case.run.perturb_velocity, case.run.perturb_velocity, fluid_vel.shape)
     return Particles(fluid_pos, fluid_vel, np.concatenate(frho), wall_pos, wall_nrm, domain, dummy_pos, dummy_nrm,
-                     dummy_ghost, counts, wall_counts, removed, notes)
+                     dummy_ghost, periodic.engine_periodic(case), counts, wall_counts, removed, notes)
 
 
 def _check_coincident(blocks: list[np.ndarray], origin, dp: float) -> None:
@@ -305,6 +313,10 @@ def _dummies(case: Case, tanks, boxes: dict, notes: list[str]) -> tuple[np.ndarr
         else:
             raise CaseError(f"walls[{i}]: physics.boundary = {p.boundary!r} supports tanks and solid boxes, "
                             "not STL walls (use boundary = 'lennard_jones')")
+        if case.domain.periodic and len(q):  # into one period; a node reached from both ends once
+            q, g = periodic.wrap(case, q, g)
+            keep = periodic.unique_rows(q, 1e-3 * dp)
+            q, n, g = q[keep], n[keep], g[keep]
         if pos and len(q):
             d, _ = cKDTree(np.concatenate(pos)).query(q, distance_upper_bound=0.5 * dp)
             fresh = ~np.isfinite(d)

@@ -96,6 +96,9 @@ class TankWalls(_BoxShape):
 
     kind: Literal["tank"] = Field(description="an open or closed rectangular tank")
     open_top: bool = Field(True, description="no wall on the top face")
+    open: list[Literal["x-", "x+", "y-", "y+", "z-", "z+"]] = Field(
+        default_factory=list, description="more faces without walls, e.g. [\"x-\", \"x+\"] for a channel periodic "
+        "along x (2D: x and z)")
     spacing: float | None = Field(None, gt=0, description="wall particle spacing (m); default dp/2")
 
 
@@ -128,6 +131,13 @@ class Domain(_Strict):
     lo: Coords | None = Field(None, description="lower corner (m); default: everything's bounding box - 4h")
     hi: Coords | None = Field(None, description="upper corner (m); default: bounding box + 4h, plus its "
                               "height again upwards (room for jets)")
+    periodic: list[Literal["x", "y", "z"]] = Field(
+        default_factory=list, description="axes along which the domain box is one period: a particle leaving at hi "
+        "re-enters at lo, and particles near one end see those near the other (2D: x and z)")
+    shift: dict[Literal["x", "y", "z"], Coords] = Field(
+        default_factory=dict, description="per periodic axis, what crossing it (from lo to hi) adds to the "
+        "coordinates (m): e.g. x = [0, 0, -0.05] for a channel whose bed falls 5 cm over one period; "
+        "its own component must be 0")
 
 
 class Run(_Strict):
@@ -323,4 +333,67 @@ class Case(_Strict):
         check("domain.hi", self.domain.hi)
         if (self.domain.lo is None) != (self.domain.hi is None):
             raise ValueError("domain: give both lo and hi, or neither")
+        self._periodic_checks()
         return self
+
+    def _periodic_checks(self):
+        """domain.periodic and domain.shift against the axes, the box, the lattice and the tanks."""
+        from ..geometry import FACE_NAMES, parse_face
+
+        names = FACE_NAMES[self.dim]
+        for i, w in enumerate(self.walls):
+            for f in getattr(w, "open", []):
+                try:
+                    parse_face(f, self.dim)
+                except ValueError as e:
+                    raise ValueError(f"walls[{i}].open: {e}") from None
+        for key, axes in (("domain.periodic", self.domain.periodic), ("domain.shift", list(self.domain.shift))):
+            for a in axes:
+                if a not in names:
+                    raise ValueError(f"{key}: {a!r} is not an axis of a {self.dim}D case ({', '.join(names)})")
+        if len(set(self.domain.periodic)) != len(self.domain.periodic):
+            raise ValueError(f"domain.periodic names an axis twice: {self.domain.periodic}")
+        for a, v in self.domain.shift.items():
+            d = names.index(a)
+            if a not in self.domain.periodic:
+                raise ValueError(f"domain.shift.{a}: axis {a} is not in domain.periodic {self.domain.periodic}")
+            check = len(v) == self.dim
+            if not check:
+                raise ValueError(f"domain.shift.{a} has {len(v)} coordinates but the case is {self.dim}D")
+            if v[d] != 0:
+                raise ValueError(f"domain.shift.{a}[{d}] = {v[d]}: the shift along the periodic axis itself is the "
+                                 "period, domain.hi - domain.lo; give 0 there")
+        if not self.domain.periodic:
+            return
+        if self.domain.lo is None:
+            raise ValueError(f"domain.periodic = {self.domain.periodic}: give domain.lo and domain.hi, whose "
+                             "difference along each periodic axis is the period")
+        dp = self.physics.dp
+        cell = 2.0 * self.physics.h * self.physics.cell_factor
+        for a in self.domain.periodic:
+            d = names.index(a)
+            L = self.domain.hi[d] - self.domain.lo[d]
+            k = L / dp
+            if abs(k - round(k)) > 1e-6 * max(1.0, k):
+                raise ValueError(f"domain.periodic has {a}, but the period domain.hi[{d}] - domain.lo[{d}] = {L:g} m "
+                                 f"is not a whole number of dp = {dp:g} m ({k:.4f}): the lattice would not tile "
+                                 f"across the seam; make it {round(k) * dp:g} m")
+            if L < 2.0 * cell:
+                raise ValueError(f"domain.periodic has {a}, but the period {L:g} m is shorter than two cells "
+                                 f"({2 * cell:g} m = 4h): lengthen it")
+            for i, w in enumerate(self.walls):
+                if w.kind != "tank":
+                    continue
+                opened = {parse_face(f, self.dim) for f in w.open}
+                if w.open_top:
+                    opened.add((self.dim - 1, 1))
+                walled = [names[d] + s for s, side in (("-", 0), ("+", 1)) if (d, side) not in opened]
+                if walled:
+                    raise ValueError(f"walls[{i}]: its face{'s' if len(walled) > 1 else ''} {' and '.join(walled)} "
+                                     f"{'are' if len(walled) > 1 else 'is'} walled, but domain.periodic has {a}: "
+                                     f"water that leaves at one end re-enters at the other; add "
+                                     f"open = {sorted(set(w.open) | {a + '-', a + '+'})}")
+                if abs(w.lo[d] - self.domain.lo[d]) > 1e-6 * dp or abs(w.hi[d] - self.domain.hi[d]) > 1e-6 * dp:
+                    raise ValueError(f"walls[{i}]: a tank open at both ends of periodic axis {a} must span the period: "
+                                     f"lo[{d}] = {w.lo[d]:g}, hi[{d}] = {w.hi[d]:g} against domain {self.domain.lo[d]:g} "
+                                     f".. {self.domain.hi[d]:g}")

@@ -43,6 +43,7 @@
 #include "riada/physics/alpha_vor.hpp"
 #include "riada/physics/density.hpp"
 #include "riada/physics/kernel_correction.hpp"
+#include "riada/physics/laminar.hpp"
 #include "riada/physics/momentum.hpp"
 #include "riada/physics/shifting.hpp"
 #include "riada/physics/tensile.hpp"
@@ -53,8 +54,9 @@
 namespace riada::interactions {
 
 // Which optional pair terms are on. `extras` gates the rarely used options
-// (artificial pressure, shifting, the viscous heating of U_corr "dissipation"): all
-// three are computed when any is on, and `finish` reads only those asked for.
+// (artificial pressure, shifting, the viscous heating of U_corr "dissipation", the
+// laminar viscosity): all are computed when any is on, and `finish` reads only those
+// asked for (an unused laminar term has nu = 0).
 // delta-SPH (the riada preset's filter) has a flag of its own. No pair term is under
 // a run-time flag: GCC 12 does not vectorize a loop with a condition on a
 // loop-invariant flag (docs/theory/performance.md).
@@ -117,6 +119,10 @@ struct FluidRates {
   Real inv_C_lj2, inv_C_ac2;  // 1/C^2 of the wall-spring and acoustic limits (0: off)
   physics::ArtificialPressureMonaghan2000 tensile;
   physics::ShiftingLind2012 shifting;  // used when out.gradc
+  physics::LaminarMorris1997 laminar;  // nu4 = 0: off
+  // the velocity each dummy has in the laminar term, 2 v_w - v~ (no-slip; Adami et al.
+  // 2012), Dim blocks of dummy.n; set whenever the extras are on with dummies
+  const Real* dummy_vel = nullptr;
   bool use_delta;
   // out.dudt holds the viscous heating instead of eq. 17's compression work (an extra)
   bool dudt_heat = false;
@@ -127,7 +133,8 @@ struct FluidRates {
   // The features this functor's settings ask for.
   RIADA_HD Features features() const {
     return Features{fluid.alpha != nullptr, out.vort != nullptr, use_delta,
-                    tensile.eps > Real(0) || out.gradc != nullptr || (dudt_heat && out.dudt != nullptr),
+                    tensile.eps > Real(0) || out.gradc != nullptr || (dudt_heat && out.dudt != nullptr) ||
+                        laminar.nu4 > Real(0),
                     fluid.xc != nullptr, fluid.B != nullptr};
   }
 
@@ -230,6 +237,8 @@ struct FluidRates {
       const Real sw = shifting.weight(V_b, w) * F;
       for (int d = 0; d < Dim; ++d) t.gradc[d] = sw * rab[d];
       t.divr = -V_b * F * r2;
+      const Real kl = laminar.factor(mF, r2, A.rho, rho_b);
+      for (int d = 0; d < Dim; ++d) t.acc[d] += kl * vab[d];
     }
     return t;
   }
@@ -266,11 +275,16 @@ struct FluidRates {
       for (int d = 0; d < Dim; ++d) t.acc[d] = -mF * (A.P + P_w) * Ba_r[d] + fv * rab[d];
       KGC::add_outer(t.L, -(mass / rho_b) * F, rab);
     }
+    if (feat.extras) {  // laminar viscosity against the dummy's no-slip velocity
+      const Real kl = laminar.factor(mF, r2, A.rho, rho_b);
+      for (int d = 0; d < Dim; ++d) t.acc[d] += kl * (A.v[d] - dummy_vel[static_cast<std::size_t>(d) * dummy.n + b]);
+    }
     return t;
   }
 
   // Direct walk (device code, and the reference for the CPU vector walk of
-  // backend/cpu/gather.hpp).
+  // backend/cpu/gather.hpp). Across a periodic axis the pairs of a's images are a's
+  // pairs (neighbors/cell_grid.hpp, for_each_image): the same sums, from the image.
   RIADA_HD void operator()(Index a) const {
     const Self A = self(a);
     const Features feat = features();
@@ -279,19 +293,27 @@ struct FluidRates {
     grid.coords(A.r, c);
     const Cols C = cols();
     PairSums s;
-    neighbors::for_each_neighbor_run(grid, cell_start, c, [&](Index b0, Index b1) {
-      for (Index b = b0; b < b1; ++b) {
-        if (b == a || norm2(A.r - fluid.r(b)) >= supp2) continue;
-        s += pair(A, C, static_cast<int>(b), feat);
-      }
-    });
-    if (dummy.n > 0)
-      neighbors::for_each_neighbor_run(grid, dummy_cell_start, c, [&](Index b0, Index b1) {
+    auto walk = [&](const Self& As, const int* cs) {
+      neighbors::for_each_neighbor_run(grid, cell_start, cs, [&](Index b0, Index b1) {
         for (Index b = b0; b < b1; ++b) {
-          Vec<Dim> rab = A.r - dummy.r(b);
-          if (norm2(rab) < supp2) s += dummy_pair(A, b, feat);
+          if (b == a || norm2(As.r - fluid.r(b)) >= supp2) continue;
+          s += pair(As, C, static_cast<int>(b), feat);
         }
       });
+      if (dummy.n > 0)
+        neighbors::for_each_neighbor_run(grid, dummy_cell_start, cs, [&](Index b0, Index b1) {
+          for (Index b = b0; b < b1; ++b) {
+            Vec<Dim> rab = As.r - dummy.r(b);
+            if (norm2(rab) < supp2) s += dummy_pair(As, b, feat);
+          }
+        });
+    };
+    walk(A, c);
+    neighbors::for_each_periodic_image(grid, A.r, [&](const Vec<Dim>& q, const int* cq) {
+      Self Aq = A;
+      Aq.r = q;
+      walk(Aq, cq);
+    });
     finish(A, c, s);
   }
 
@@ -305,6 +327,7 @@ struct FluidRates {
     const Real supp2 = kernel.support() * kernel.support();
     Real best = supp2;
     Index nearest = wall.n;
+    Vec<Dim> r_an = Vec<Dim>::zero();
     Real wall_k = Real(0);
     // the behind-wall check looks for the nearest wall within 2h; forces need only r0
     const Real reach2 = behind && supp2 > wall_reach2 ? supp2 : wall_reach2;
@@ -315,9 +338,10 @@ struct FluidRates {
                                       if (r2 < best) {
                                         best = r2;
                                         nearest = b;
+                                        r_an = rab;
                                       }
                                     });
-    if (behind) behind[a] = behind_wall<Dim>(A.r, wall, nearest) ? 1 : 0;
+    if (behind) behind[a] = behind_wall<Dim>(r_an, wall, nearest) ? 1 : 0;
 
     acc += gravity;
     if (damping > Real(0)) acc -= A.v * damping;

@@ -29,15 +29,17 @@ struct PressureProbe {
     if (!grid.coords(x, c)) return;
     const Real supp2 = kernel.support() * kernel.support();
     double num = 0.0;
-    neighbors::for_each_neighbor_run(grid, cell_start, c, [&](Index b0, Index b1) {
-      for (Index b = b0; b < b1; ++b) {
-        const Real r2 = norm2(x - fluid.r(b));
-        if (r2 >= supp2) continue;
-        const Real rho_b = fluid.rho[b];
-        const double vw = double(mass / rho_b) * kernel.w(sqrt(r2));
-        num += vw * eos.pressure(rho_b);
-        S += vw;
-      }
+    neighbors::for_each_image(grid, x, c, [&](const Vec<Dim>& q, const int* cq) {  // q: x or its image
+      neighbors::for_each_neighbor_run(grid, cell_start, cq, [&](Index b0, Index b1) {
+        for (Index b = b0; b < b1; ++b) {
+          const Real r2 = norm2(q - fluid.r(b));
+          if (r2 >= supp2) continue;
+          const Real rho_b = fluid.rho[b];
+          const double vw = double(mass / rho_b) * kernel.w(sqrt(r2));
+          num += vw * eos.pressure(rho_b);
+          S += vw;
+        }
+      });
     });
     if (S > 0.0) p = num / S;
   }

@@ -32,12 +32,14 @@ struct WallPatchLoad {
     int c[Dim] = {};
     if (!grid.coords(rb, c)) return 0.0;
     double F = 0.0;
-    neighbors::for_each_neighbor_run(grid, cell_start, c, [&](Index a0, Index a1) {
-      for (Index a = a0; a < a1; ++a) {
-        const Vec<Dim> rab = fluid.r(a) - rb;
-        const Real k = lj.factor(norm2(rab));
-        if (k != Real(0)) F += double(mass * k) * double(dot(rab, n));
-      }
+    neighbors::for_each_image(grid, rb, c, [&](const Vec<Dim>& q, const int* cq) {  // q: rb or its image
+      neighbors::for_each_neighbor_run(grid, cell_start, cq, [&](Index a0, Index a1) {
+        for (Index a = a0; a < a1; ++a) {
+          const Vec<Dim> rab = fluid.r(a) - q;
+          const Real k = lj.factor(norm2(rab));
+          if (k != Real(0)) F += double(mass * k) * double(dot(rab, n));
+        }
+      });
     });
     return F;
   }

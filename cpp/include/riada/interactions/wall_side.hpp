@@ -14,10 +14,11 @@
 
 namespace riada::interactions {
 
-// `nearest`: the nearest wall particle within 2h of r, or wall.n for none
+// `nearest`: the nearest wall particle within 2h of the fluid particle, or wall.n for
+// none; r_an: from it to the fluid particle (across a periodic axis, from its image)
 template <int Dim>
-RIADA_HD bool behind_wall(const Vec<Dim>& r, const particles::BoundaryView<Dim>& wall, Index nearest) {
-  return nearest < wall.n && dot(r - wall.r(nearest), wall.nrm(nearest)) < Real(0);
+RIADA_HD bool behind_wall(const Vec<Dim>& r_an, const particles::BoundaryView<Dim>& wall, Index nearest) {
+  return nearest < wall.n && dot(r_an, wall.nrm(nearest)) < Real(0);
 }
 
 template <int Dim, class Walk = neighbors::DirectWalk>
@@ -34,14 +35,16 @@ struct WallSide {
     grid.coords(ra, c);
     Real best = supp2;
     Index nearest = wall.n;
+    Vec<Dim> r_an = Vec<Dim>::zero();
     neighbors::for_each_wall_within<Walk>(grid, wall_cell_start, wall, ra, c, supp2,
-                                          [&](Index b, const Vec<Dim>&, Real r2) {
+                                          [&](Index b, const Vec<Dim>& rab, Real r2) {
                                             if (r2 < best) {
                                               best = r2;
                                               nearest = b;
+                                              r_an = rab;
                                             }
                                           });
-    return behind_wall<Dim>(ra, wall, nearest) ? 1 : 0;
+    return behind_wall<Dim>(r_an, wall, nearest) ? 1 : 0;
   }
 };
 

@@ -28,13 +28,16 @@ struct DirectWalk {
 };
 
 // f(b, r_ab, r2) for every particle b of `wall` (sorted by cell, runs in
-// wall_cell_start) with r2 = |r - r_b|^2 < reach2; c = cell of r.
+// wall_cell_start) with r2 = |r_ab|^2 < reach2; c = cell of r. Across a periodic axis
+// r_ab is taken from r's image (neighbors/cell_grid.hpp, for_each_image).
 template <class Walk, int Dim, class F>
 RIADA_HD void for_each_wall_within(const CellGrid<Dim>& g, const Index* wall_cell_start,
                                    const particles::BoundaryView<Dim>& wall, const Vec<Dim>& r, const int* c,
                                    Real reach2, F&& f) {
-  for_each_neighbor_run(g, wall_cell_start, c, [&](Index b0, Index b1) {
-    Walk::template visit<Dim>(wall.pos, wall.n, b0, b1, r, reach2, f);
+  for_each_image(g, r, c, [&](const Vec<Dim>& q, const int* cq) {
+    for_each_neighbor_run(g, wall_cell_start, cq, [&](Index b0, Index b1) {
+      Walk::template visit<Dim>(wall.pos, wall.n, b0, b1, q, reach2, f);
+    });
   });
 }
 

@@ -72,6 +72,7 @@ struct BoundaryStore {
   // node of each (same order)
   Index nd = 0;
   Buf<Real> dpos, dp_w, drho_w, dghost;
+  Buf<Real> dvel;  // the no-slip velocity of the laminar term (Dim blocks); allocated when a gather needs it
   Buf<std::int8_t> dnrm;
   Buf<Index> dcell_start;
 
@@ -116,7 +117,7 @@ struct BoundaryStore {
   std::size_t bytes() const {
     auto b = [](const auto& v) { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
     return b(wpos) + b(wnrm) + b(wcell_start) + b(dpos) + b(dp_w) + b(drho_w) + b(dnrm) + b(dcell_start) +
-           b(dghost);
+           b(dghost) + b(dvel);
   }
 };
 

@@ -35,6 +35,10 @@ struct Clock {
   // U_corr loss (any coef): the fluid's numerical loss since t = 0, the sum over steps of the
   // fall of E_kin + E_pot + E_wall over each step (J, signed; not E_elastic: ucorr.md)
   double e_lost = 0.0;
+  // periodic axes: the potential energy the wraps took out of sum -m g.r (a particle moved
+  // a period along g is where it would have been, one period on), so that E_pot stays
+  // continuous; sum over crossings of m s g.period[d] (J, kept in checkpoints)
+  double e_periodic = 0.0;
   std::int64_t steps = 0;
 };
 
@@ -107,7 +111,7 @@ void measure(Diagnostics& d, const Ctx& ctx, FluidStore<Dim, B>& fl, Index n_bou
   d.cs = clk.cs;
   d.steps = clk.steps;
   d.e_kin = e.a;
-  d.e_pot = e.b;
+  d.e_pot = e.b + clk.e_periodic;
   d.max_v = clk.max_v;
   d.n_fluid = n;
   d.n_boundary = n_boundary;

@@ -4,6 +4,7 @@
 // Memory lives in the backend's buffers; everything else sees views.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -27,6 +28,12 @@ void permute(Buf& field, const Index* perm, Index n, T* tmp) {
     B::parallel_for(n, RIADA_LAMBDA(std::int64_t i) { f[i] = tmp[i]; });
   }
 }
+
+// net periodic crossings per axis (a reduction's value: a namespace-scope type, as nvcc's
+// extended lambdas need)
+struct WrapCount {
+  std::int64_t c[3];
+};
 
 template <int Dim, class B>
 struct FluidStore {
@@ -91,6 +98,46 @@ struct FluidStore {
       Real* b = kgc.data();
       B::parallel_for(static_cast<std::int64_t>(Dim) * n, RIADA_LAMBDA(std::int64_t i) { b[i] = Real(1); });
     }
+  }
+
+  // Periodic axes (neighbors/cell_grid.hpp): a particle that has left the box across
+  // one re-enters a period away; pos and the step's base pos0 move alike, so that the
+  // RK3 combinations of the two stay what they were. Returns the net number of crossings
+  // per axis (+1: moved one period up), which the energy books need.
+  std::array<std::int64_t, 3> wrap(const neighbors::CellGrid<Dim>& grid) {
+    std::array<std::int64_t, 3> net = {0, 0, 0};
+    if (!grid.periodic) return net;
+    const neighbors::CellGrid<Dim> g = grid;
+    Real *p = pos.data(), *p0 = pos0.data();
+    const Index m = n;
+    Index* code = slot.data();  // scratch: dead until the sort
+    B::parallel_for(m, RIADA_LAMBDA(std::int64_t i) {
+      const Index a = static_cast<Index>(i);
+      int moved[Dim];
+      const Vec<Dim> w = neighbors::wrap(g, particles::load<Dim>(p, m, a), moved);
+      Index k = 0;
+      bool any = false;
+      for (int d = Dim - 1; d >= 0; --d) k = k * 3 + static_cast<Index>(moved[d] + 1), any = any || moved[d] != 0;
+      code[a] = k;
+      if (!any) return;
+      particles::store<Dim>(p, m, a, w);
+      Vec<Dim> b = particles::load<Dim>(p0, m, a);
+      for (int d = 0; d < Dim; ++d)
+        for (int e = 0; e < Dim; ++e) b[e] += Real(moved[d]) * g.period[d][e];
+      particles::store<Dim>(p0, m, a, b);
+    });
+    using Net = WrapCount;
+    const Net t = B::reduce(
+        m, Net{{0, 0, 0}},
+        RIADA_LAMBDA(std::int64_t i) {
+          Net r{{0, 0, 0}};
+          Index k = code[i];
+          for (int d = 0; d < Dim; ++d, k /= 3) r.c[d] = static_cast<std::int64_t>(k % 3) - 1;
+          return r;
+        },
+        RIADA_LAMBDA(Net x, Net y) { return Net{{x.c[0] + y.c[0], x.c[1] + y.c[1], x.c[2] + y.c[2]}}; });
+    for (int d = 0; d < 3; ++d) net[d] = t.c[d];
+    return net;
   }
 
   void sort(const neighbors::CellGrid<Dim>& grid) {

@@ -35,7 +35,7 @@ using physics::CorrectionKind;
 // zeros until the Python layer fills it.
 #define RIADA_PHYSICS_PARAMS(X)                                                                          \
   X(double, dp) X(double, h_factor) X(double, rho0) X(double, gamma) X(double, cs_min) X(double, cs_factor) \
-  X(bool, cs_keep_pressure) X(double, alpha) X(Viscosity, viscosity)                                     \
+  X(bool, cs_keep_pressure) X(double, alpha) X(Viscosity, viscosity) X(double, nu)                        \
   X(double, alpha_vor_c_min) X(double, alpha_vor_c_max) X(double, alpha_vor_exponent)                    \
   X(double, alpha_vor_alpha_low) X(double, alpha_vor_slope)                                               \
   X(CorrectionKind, correction_kind) X(double, correction_coef) X(double, correction_v_floor)            \
@@ -60,6 +60,11 @@ struct SolverParams {
   double gravity[3] = {};    // physics key `gravity`, padded to 3 components
   double domain_lo[3] = {};  // the box particles must stay in (the run's domain)
   double domain_hi[3] = {};
+  // periodic axes (docs/theory/periodic.md): bit d set, axis d wraps; the box is one
+  // period along it. periodic_shift[d]: what crossing it adds to the other coordinates
+  // (its own component is ignored: the period hi - lo)
+  int periodic = 0;
+  double periodic_shift[3][3] = {};
   double h() const { return h_factor * dp; }  // smoothing length
 };
 

@@ -113,33 +113,42 @@ void vector_gather(const R& f, Index a) {
   f.grid.coords(A.r, c);
   interactions::PairSums s;
   Index hit[kHits + 16];  // + 16: the filter stores whole vectors
-  int nh = 0;
   const Index n = f.fluid.n;
-  neighbors::for_each_neighbor_run(f.grid, f.cell_start, c, [&](Index b0, Index b1) {
-    for (Index s0 = b0; s0 < b1; s0 += kChunk) {
-      const int len = static_cast<int>(b1 - s0 < Index(kChunk) ? b1 - s0 : Index(kChunk));
-      if (nh + len > kHits) {
-        add_hits(f, A, hit, nh, feat, s);
-        nh = 0;
-      }
-      nh = filter_hits<Dim>(f.fluid.pos, n, s0, len, A.r.c, supp2, a, hit, nh);
-    }
-  });
-  add_hits(f, A, hit, nh, feat, s);
-  if (f.dummy.n > 0) {  // dummy walls: the same filter over their cells, then a vector loop
-    nh = 0;
-    neighbors::for_each_neighbor_run(f.grid, f.dummy_cell_start, c, [&](Index b0, Index b1) {
+  // the pairs seen from As (a itself, or a periodic image of it) in the cells around cs
+  auto walk = [&](const typename R::Self& As, const int* cs) {
+    int nh = 0;
+    neighbors::for_each_neighbor_run(f.grid, f.cell_start, cs, [&](Index b0, Index b1) {
       for (Index s0 = b0; s0 < b1; s0 += kChunk) {
         const int len = static_cast<int>(b1 - s0 < Index(kChunk) ? b1 - s0 : Index(kChunk));
         if (nh + len > kHits) {
-          add_dummy_hits(f, A, hit, nh, feat, s);
+          add_hits(f, As, hit, nh, feat, s);
           nh = 0;
         }
-        nh = filter_hits<Dim>(f.dummy.pos, f.dummy.n, s0, len, A.r.c, supp2, ~Index(0), hit, nh);
+        nh = filter_hits<Dim>(f.fluid.pos, n, s0, len, As.r.c, supp2, a, hit, nh);
       }
     });
-    add_dummy_hits(f, A, hit, nh, feat, s);
-  }
+    add_hits(f, As, hit, nh, feat, s);
+    if (f.dummy.n > 0) {  // dummy walls: the same filter over their cells, then a vector loop
+      nh = 0;
+      neighbors::for_each_neighbor_run(f.grid, f.dummy_cell_start, cs, [&](Index b0, Index b1) {
+        for (Index s0 = b0; s0 < b1; s0 += kChunk) {
+          const int len = static_cast<int>(b1 - s0 < Index(kChunk) ? b1 - s0 : Index(kChunk));
+          if (nh + len > kHits) {
+            add_dummy_hits(f, As, hit, nh, feat, s);
+            nh = 0;
+          }
+          nh = filter_hits<Dim>(f.dummy.pos, f.dummy.n, s0, len, As.r.c, supp2, ~Index(0), hit, nh);
+        }
+      });
+      add_dummy_hits(f, As, hit, nh, feat, s);
+    }
+  };
+  walk(A, c);
+  neighbors::for_each_periodic_image(f.grid, A.r, [&](const Vec<Dim>& q, const int* cq) {
+    typename R::Self Aq = A;
+    Aq.r = q;
+    walk(Aq, cq);
+  });
   f.finish(A, c, s);
 }
 
