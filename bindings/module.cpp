@@ -113,12 +113,31 @@ nb::object field_array(T* p, std::initializer_list<size_t> shape, nb::handle own
   }
 }
 
+// `blocks` blocks of n values of a field whose blocks lie `stride` apart (the fluid
+// store's capacity), as a (blocks, n) NumPy array: a strided view on the host, a copy of
+// each block from a device.
+template <class Backend, class T>
+nb::object block_array(T* p, size_t blocks, size_t n, size_t stride, nb::handle owner) {
+  if constexpr (Backend::host_memory) {
+    return nb::cast(nb::ndarray<nb::numpy, T>(p, {blocks, n}, owner, {static_cast<int64_t>(stride), int64_t(1)}));
+  } else {
+    using U = std::remove_const_t<T>;
+    auto* heap = new std::vector<U>(blocks * n);
+    for (size_t d = 0; d < blocks; ++d)
+      Backend::fetch(p + d * stride, static_cast<std::int64_t>(n), heap->data() + d * n);
+    nb::capsule del(heap, [](void* q) noexcept { delete static_cast<std::vector<U>*>(q); });
+    return nb::cast(nb::ndarray<nb::numpy, const U>(heap->data(), {blocks, n}, del));
+  }
+}
+
 template <int Dim, class Kernel, class Backend>
 void bind_solver(nb::module_& m, const char* name) {
   using S = riada::Solver<Dim, Kernel, Backend>;
   constexpr size_t kNc = riada::physics::KernelCorrection<Dim>::ncomp;  // kernel_correction's packed B
+  // views of the fluid fields are valid until the store's capacity changes (the next
+  // engine call that adds particles): take them anew after each call
   auto view2 = [](S& s, Real* p) {
-    return field_array<Backend>(p, {static_cast<size_t>(Dim), static_cast<size_t>(s.n_fluid())}, nb::find(&s));
+    return block_array<Backend>(p, Dim, static_cast<size_t>(s.n_fluid()), static_cast<size_t>(s.capacity()), nb::find(&s));
   };
   auto view1 = [](S& s, Real* p) { return field_array<Backend>(p, {static_cast<size_t>(s.n_fluid())}, nb::find(&s)); };
   nb::class_<S>(m, name)
@@ -139,21 +158,23 @@ void bind_solver(nb::module_& m, const char* name) {
           "set_field",
           [](S& s, const std::string& field, nb::ndarray<nb::c_contig, nb::device::cpu> a) {
             // a field in the solver's current (cell-sorted) order, any backend's memory
-            const size_t n = static_cast<size_t>(s.n_fluid());
-            auto put = [&](auto* dst, size_t count, auto tag) {
+            const size_t n = static_cast<size_t>(s.n_fluid()), st = static_cast<size_t>(s.capacity());
+            // blocks of n values each, into blocks `st` apart
+            auto put = [&](auto* dst, size_t blocks, auto tag) {
               using T = decltype(tag);
-              if (a.size() != count || a.dtype() != nb::dtype<T>())
-                throw std::invalid_argument("set_field('" + field + "'): expected " + std::to_string(count) +
+              if (a.size() != blocks * n || a.dtype() != nb::dtype<T>())
+                throw std::invalid_argument("set_field('" + field + "'): expected " + std::to_string(blocks * n) +
                                             " values of the field's dtype, got " + std::to_string(a.size()));
-              Backend::store(static_cast<const T*>(a.data()), static_cast<std::int64_t>(count), dst);
+              for (size_t d = 0; d < blocks; ++d)
+                Backend::store(static_cast<const T*>(a.data()) + d * n, static_cast<std::int64_t>(n), dst + d * st);
             };
-            if (field == "pos") put(s.pos(), Dim * n, Real{});
-            else if (field == "vel") put(s.vel(), Dim * n, Real{});
-            else if (field == "rho") put(s.rho(), n, Real{});
-            else if (field == "crossed_ever") put(s.crossed_ever(), n, std::uint8_t{});
-            else if (field == "vorticity" && s.vorticity()) put(s.vorticity(), n, Real{});
-            else if (field == "xsph_correction" && s.xsph_correction()) put(s.xsph_correction(), Dim * n, Real{});
-            else if (field == "kernel_correction" && s.kernel_correction()) put(s.kernel_correction(), kNc * n, Real{});
+            if (field == "pos") put(s.pos(), Dim, Real{});
+            else if (field == "vel") put(s.vel(), Dim, Real{});
+            else if (field == "rho") put(s.rho(), 1, Real{});
+            else if (field == "crossed_ever") put(s.crossed_ever(), 1, std::uint8_t{});
+            else if (field == "vorticity" && s.vorticity()) put(s.vorticity(), 1, Real{});
+            else if (field == "xsph_correction" && s.xsph_correction()) put(s.xsph_correction(), Dim, Real{});
+            else if (field == "kernel_correction" && s.kernel_correction()) put(s.kernel_correction(), kNc, Real{});
             else throw std::invalid_argument("set_field: no field '" + field + "' in this solver");
           },
           "field"_a, "values"_a, "write a field (pos, vel, xsph_correction: (dim, n); kernel_correction: (dim (dim + 1) / 2, n); rho, "
@@ -166,7 +187,35 @@ void bind_solver(nb::module_& m, const char* name) {
       .def_prop_ro("params", &S::params)
       .def("set_params", &S::set_params, "params"_a)
       .def("sync", &S::sync)
+      .def_prop_ro("next_id", &S::next_id)
+      .def("set_next_id", &S::set_next_id, "k"_a)
+      .def_prop_ro("crossed_removed", &S::crossed_removed)
+      .def("set_crossed_removed", &S::set_crossed_removed, "k"_a)
+      .def("reserve", &S::reserve, "capacity"_a, "room for at least this many fluid particles (views taken before go stale)")
+      .def(
+          "add_particles",
+          [](S& s, InReal2 pos, InReal2 vel, InReal1 rho) {
+            s.add_particles(soa(pos, Dim, "positions"), soa(vel, Dim, "velocities"),
+                            std::vector<Real>(rho.data(), rho.data() + rho.size()));
+          },
+          "pos"_a, "vel"_a, "rho"_a, nb::call_guard<nb::gil_scoped_release>(),
+          "particles join with new ids: pos, vel (dim, m), rho (m,) or empty for rho0")
+      .def(
+          "remove_particles",
+          [](S& s, nb::ndarray<const std::uint8_t, nb::ndim<1>, nb::c_contig, nb::device::cpu> gone) {
+            return s.remove_particles(std::vector<std::uint8_t>(gone.data(), gone.data() + gone.size()));
+          },
+          "gone"_a, "the particles flagged (one byte each, current sorted order) leave; returns the count left")
+      .def(
+          "reset_particles",
+          [](S& s, nb::ndarray<const Index, nb::ndim<1>, nb::c_contig, nb::device::cpu> id, InReal2 pos, InReal2 vel,
+             InReal1 rho) {
+            s.reset_particles(std::vector<Index>(id.data(), id.data() + id.size()), soa(pos, Dim, "positions"),
+                              soa(vel, Dim, "velocities"), std::vector<Real>(rho.data(), rho.data() + rho.size()));
+          },
+          "id"_a, "pos"_a, "vel"_a, "rho"_a, "the particle set replaced by another (a checkpoint's), sorted in")
       .def_prop_ro("n_fluid", &S::n_fluid)
+      .def_prop_ro("capacity", &S::capacity, "the fluid store's capacity (the fields' stride; >= n_fluid)")
       .def_prop_ro("n_boundary", &S::n_boundary)
       .def_prop_ro("n_active", &S::n_active)
       .def_prop_ro("time", &S::time)
@@ -201,7 +250,8 @@ void bind_solver(nb::module_& m, const char* name) {
       }, "xsph_continuity: XSPH's correction dr/dt - v of the last gather, (dim, n); None otherwise")
       .def("kernel_correction", [](S& s) -> nb::object {
         if (!s.kernel_correction()) return nb::none();
-        return nb::cast(field_array<Backend>(s.kernel_correction(), {kNc, static_cast<size_t>(s.n_fluid())}, nb::find(&s)));
+        return nb::cast(block_array<Backend>(s.kernel_correction(), kNc, static_cast<size_t>(s.n_fluid()),
+                                             static_cast<size_t>(s.capacity()), nb::find(&s)));
       }, "kernel_correction: the lagged correction matrix B of each particle, packed symmetric "
          "(2D xx, yy, xy; 3D xx, yy, zz, xy, xz, yz), (dim (dim + 1) / 2, n); None otherwise")
       .def_prop_ro("injected_energy", &S::injected_energy)

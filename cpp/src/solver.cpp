@@ -6,6 +6,7 @@
 #include "solver_sequence.hpp"
 #include "solver_stage.hpp"
 #include "solver_queries.hpp"
+#include "solver_particles.hpp"
 
 namespace riada {
 

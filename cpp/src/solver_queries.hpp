@@ -8,6 +8,8 @@
 #include "riada/physics/eos.hpp"
 #include "riada/solver.hpp"
 
+#include <algorithm>
+
 namespace riada {
 
 template <int Dim, class Kernel, backend::Backend B>
@@ -57,7 +59,7 @@ std::int64_t Solver<Dim, Kernel, B>::count_pairs() {
   const neighbors::CellGrid<Dim> g = grid_;
   const Index *cs = fl_.cell_start.data(), *ws = bd_.wcell_start.data();
   const Real* pos = fl_.pos.data();
-  const Index n = fl_.n;
+  const Index n = fl_.cap;  // the stride
   const particles::BoundaryView<Dim> wall = bd_.walls();
   const particles::BoundaryView<Dim> dummy = bd_.dummies();
   const Index* ds = bd_.dcell_start.empty() ? nullptr : bd_.dcell_start.data();
@@ -100,15 +102,20 @@ template <int Dim, class Kernel, backend::Backend B>
 typename Solver<Dim, Kernel, B>::HostState Solver<Dim, Kernel, B>::host_state() const {
   const std::vector<Real> pos = B::download(fl_.pos), vel = B::download(fl_.vel), rho = B::download(fl_.rho);
   const std::vector<Index> id = B::download(fl_.id);
-  const std::size_t n = fl_.n;
-  HostState h{std::vector<Real>(pos.size()), std::vector<Real>(vel.size()), std::vector<Real>(n)};
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t k = id[i];
+  const std::size_t n = fl_.n, st = fl_.cap;
+  // ascending id (ids are unique, not necessarily 0..n-1 once particles come and go)
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return id[x] < id[y]; });
+  HostState h{std::vector<Real>(Dim * n), std::vector<Real>(Dim * n), std::vector<Real>(n), std::vector<Index>(n)};
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = order[k];
     for (std::size_t d = 0; d < static_cast<std::size_t>(Dim); ++d) {
-      h.pos[d * n + k] = pos[d * n + i];
-      h.vel[d * n + k] = vel[d * n + i];
+      h.pos[d * n + k] = pos[d * st + i];
+      h.vel[d * n + k] = vel[d * st + i];
     }
     h.rho[k] = rho[i];
+    h.id[k] = id[i];
   }
   return h;
 }

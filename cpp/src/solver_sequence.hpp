@@ -126,7 +126,7 @@ void Solver<Dim, Kernel, B>::ensure_buffers() {
 template <int Dim, class Kernel, backend::Backend B>
 double Solver<Dim, Kernel, B>::stable_dt(double dt_cap) {
   const Real* a = fl_.dvdt.data();
-  const Index n = fl_.n;
+  const Index n = fl_.cap;  // the stride
   const double max_a2 = B::reduce(
       fl_.n_active, 0.0,
       RIADA_LAMBDA(std::int64_t i) {
@@ -198,14 +198,14 @@ template <int Dim, class Kernel, backend::Backend B>
 Status Solver<Dim, Kernel, B>::restore_last_good(double dt, const solver::Clock& before) {
   // keep the last good state: u^n is still in the base buffers
   // where: the bad particle of lowest id, at its last good position (u^n, same order)
-  const Index n = fl_.n;
+  const Index n = fl_.n, st = fl_.cap;
   const Real *pos = fl_.pos.data(), *vel = fl_.vel.data(), *rho = fl_.rho.data();
   const Index* id = fl_.id.data();
   const Index worst = B::reduce(
       n, n,
       RIADA_LAMBDA(std::int64_t i) {
         bool bad = !std::isfinite(rho[i]) || rho[i] <= Real(0);
-        for (int d = 0; d < Dim; ++d) bad = bad || !std::isfinite(pos[d * n + i]) || !std::isfinite(vel[d * n + i]);
+        for (int d = 0; d < Dim; ++d) bad = bad || !std::isfinite(pos[d * st + i]) || !std::isfinite(vel[d * st + i]);
         return bad ? static_cast<Index>(i) : n;
       },
       RIADA_LAMBDA(Index x, Index y) { return x == n ? y : y == n ? x : (id[y] < id[x] ? y : x); });

@@ -21,17 +21,18 @@ void Solver<Dim, Kernel, B>::compute_stage_fields() {
   const Real* rho = fl_.rho.data();
   Real* out = fl_.prho2.data();
   B::parallel_for(fl_.n_active, RIADA_LAMBDA(std::int64_t i) { out[i] = physics::p_over_rho2(eos.pressure(rho[i]), rho[i]); });
-  // the laminar viscosity's no-slip dummy velocities, found in the same walk as p_w
-  const bool no_slip = bd_.nd > 0 && p_.nu > 0;
-  if (no_slip && bd_.dvel.empty()) bd_.dvel.assign(static_cast<std::size_t>(Dim) * bd_.nd, Real(0));
   if (bd_.nd > 0 && p_.boundary == Boundary::mdbc_english2022) {  // rho_w, p_w at the ghost nodes
-    auto dw = ctx.mdbc_density();
-    if (no_slip) dw.vel_out = bd_.dvel.data();
+    const auto dw = ctx.mdbc_density();
     B::parallel_for(bd_.nd, RIADA_LAMBDA(std::int64_t w) { dw(static_cast<Index>(w)); });
   } else if (bd_.nd > 0) {  // dummy walls: p_w from the fluid of this stage (the cell lists are fresh)
-    auto dw = ctx.dummy_pressure();
-    if (no_slip) dw.vel_out = bd_.dvel.data();
+    const auto dw = ctx.dummy_pressure();
     B::parallel_for(bd_.nd, RIADA_LAMBDA(std::int64_t w) { dw(static_cast<Index>(w)); });
+  }
+  if (bd_.nd > 0 && p_.nu > 0) {  // the laminar viscosity's no-slip dummy velocities
+    if (bd_.dvel.empty()) bd_.dvel.assign(static_cast<std::size_t>(Dim) * bd_.nd, Real(0));
+    auto dv = ctx.dummy_velocity(p_.boundary == Boundary::mdbc_english2022);
+    dv.vel_out = bd_.dvel.data();
+    B::parallel_for(bd_.nd, RIADA_LAMBDA(std::int64_t w) { dv(static_cast<Index>(w)); });
   }
   alpha_max_ = p_.alpha;
   if (p_.viscosity == Viscosity::alpha_vor) {
@@ -87,7 +88,7 @@ void Solver<Dim, Kernel, B>::gather_rates(bool wall_check, bool shift, bool vort
   f.dummy_cell_start = ctx.dummy_cell_start;
   f.dummy_p = ctx.dummy_p;
   f.dummy_rho = ctx.dummy_rho;
-  const Index n = fl_.n;
+  const Index n = fl_.cap;  // the stride
   f.out = particles::RatesView<Dim>{fl_.drdt.data(), fl_.dvdt.data(), fl_.drho.data(), fl_.or_null(fl_.dudt),
                                     wall_check && (p_.C_lj > 0 || p_.C_ac > 0) ? fl_.omega2.data() : nullptr,
                                     shift ? fl_.gradc.data() : nullptr,
@@ -126,10 +127,9 @@ void Solver<Dim, Kernel, B>::gather_rates(bool wall_check, bool shift, bool vort
   const Real kgc_lo = Real(p_.kernel_correction_lo), kgc_hi = Real(p_.kernel_correction_hi);
   const Real* vel = fl_.vel.data();
   std::uint8_t *behind = fl_.behind.data(), *ever = fl_.crossed_ever.data();
-  const Index* id = fl_.id.data();
-  B::parallel_for(n, RIADA_LAMBDA(std::int64_t i) {
+  B::parallel_for(fl_.n, RIADA_LAMBDA(std::int64_t i) {
     if (i < na) {
-      if (wall_check && behind[i]) ever[id[i]] = 1;
+      if (wall_check && behind[i]) ever[i] = 1;
       if (xc)
         for (int d = 0; d < Dim; ++d) xc[d * n + i] = drdt[d * n + i] - vel[d * n + i];
       if (kgc) {
@@ -157,7 +157,7 @@ template <int Dim, class Kernel, backend::Backend B>
 void Solver<Dim, Kernel, B>::update_stage(int stage, double dt) {
   const integrators::TvdRk3Stage s = integrators::TvdRk3Stage::of(stage);
   const Real h = Real(dt);
-  const Index n = fl_.n;
+  const Index n = fl_.cap;  // the stride
   Real *pos = fl_.pos.data(), *vel = fl_.vel.data(), *rho = fl_.rho.data();
   const Real *pos0 = fl_.pos0.data(), *vel0 = fl_.vel0.data(), *rho0 = fl_.rho0.data();
   const Real *drdt = fl_.drdt.data(), *dvdt = fl_.dvdt.data(), *drho = fl_.drho.data();
@@ -182,7 +182,7 @@ void Solver<Dim, Kernel, B>::apply_shift(double dt) {
   // after the last RK stage: grad C and div r are those of that stage's gather
   const physics::ShiftingLind2012 sh = shifting();
   const Real h = Real(p_.h()), step = Real(dt);
-  const Index n = fl_.n;
+  const Index n = fl_.cap;  // the stride
   Real* pos = fl_.pos.data();
   const Real *vel = fl_.vel.data(), *gc = fl_.gradc.data();
   B::parallel_for(fl_.n_active, RIADA_LAMBDA(std::int64_t i) {
@@ -198,7 +198,7 @@ void Solver<Dim, Kernel, B>::apply_correction(double dt, double e_start) {
   // after the RK3 update, with du/dt of the last stage's gather (same particle order)
   const physics::ThermoCorrection tc{p_.correction_kind, Real(p_.correction_coef), Real(p_.correction_v_floor)};
   const Real step = Real(dt);
-  const Index n = fl_.n;
+  const Index n = fl_.cap;  // the stride
   const double m = clk_.mass;
   Real* vel = fl_.vel.data();
   const Real *rho = fl_.rho.data(), *dudt = fl_.dudt.data();
@@ -255,7 +255,7 @@ void Solver<Dim, Kernel, B>::hand_to_flow(double dE, solver::Sums e) {
     if (!(dE > 0.0)) return;
   }
   const Real f = Real(std::sqrt(1.0 + dE / ek));
-  const Index n = fl_.n;
+  const Index n = fl_.cap;  // the stride
   Real* vel = fl_.vel.data();
   B::parallel_for(fl_.n_active, RIADA_LAMBDA(std::int64_t i) {
     Vec<Dim> v = particles::load<Dim>(vel, n, static_cast<Index>(i));
@@ -310,9 +310,9 @@ void Solver<Dim, Kernel, B>::scan_state() {
   // max |v| over the active particles (they set cs); non-finite values anywhere:
   // a particle whose position went NaN is sorted out of the box, and must still count.
   const Real *pos = fl_.pos.data(), *vel = fl_.vel.data(), *rho = fl_.rho.data();
-  const Index n = fl_.n, na = fl_.n_active;
+  const Index n = fl_.cap, na = fl_.n_active;  // n: the stride
   const solver::Sums s = B::reduce(
-      n, solver::Sums{},
+      fl_.n, solver::Sums{},
       RIADA_LAMBDA(std::int64_t i) {
         double v2 = 0.0, r2 = 0.0;
         for (int d = 0; d < Dim; ++d) {

@@ -124,7 +124,7 @@ class Runner:
     def _write_frame(self) -> None:
         f = self.sim.fields_by_id()
         data = {"velocity": f["velocity"], "density": f["density"], "pressure": f["pressure"],
-                "id": np.arange(self.sim.n_fluid, dtype=np.int64)}
+                "id": f["id"].astype(np.int64)}
         if "vorticity" in f:  # alpha_vor runs
             data["vorticity"] = f["vorticity"]
         name = self.dir.frame(self.frame)

@@ -340,19 +340,22 @@ class Simulation:
         return f
 
     def fields_by_id(self) -> dict[str, np.ndarray]:
-        """Copies of the fluid fields in original particle order."""
+        """Copies of the fluid fields in ascending particle id (the original order while
+        no particle has come or gone), "id" among them."""
         f = self.fields
-        order = np.argsort(f["id"])
-        return {k: np.array(v[order]) for k, v in f.items() if k != "id"}
+        order = np.argsort(f["id"], kind="stable")
+        return {k: np.array(v[order]) for k, v in f.items()}
 
     def get_state(self) -> dict[str, np.ndarray | float | int]:
         """The evolving state, in original particle order (copies): enough to continue
         the run bit for bit with `set_state` on a simulation built the same way."""
         s = self._solver
-        order = np.argsort(s.id())
-        return {"t": s.time, "steps": s.steps, "position": np.array(s.pos()[:, order].T),
+        ids = np.array(s.id())
+        order = np.argsort(ids, kind="stable")
+        return {"t": s.time, "steps": s.steps, "id": ids[order], "next_id": int(s.next_id),
+                "crossed_removed": int(s.crossed_removed), "position": np.array(s.pos()[:, order].T),
                 "velocity": np.array(s.vel()[:, order].T), "density": np.array(s.rho()[order]),
-                "crossed_ever": np.array(s.crossed_ever()), **{key: getattr(s, prop) for key, prop, _, _ in _BOOKS},
+                "crossed_ever": np.array(s.crossed_ever()[order]), **{key: getattr(s, prop) for key, prop, _, _ in _BOOKS},
                 **({"vorticity": np.array(s.vorticity()[order])} if s.vorticity() is not None else {}),
                 **({"xsph_correction": np.array(s.xsph_correction()[:, order].T)}
                    if s.xsph_correction() is not None else {}),
@@ -360,28 +363,39 @@ class Simulation:
                    if s.kernel_correction() is not None else {})}
 
     def set_state(self, state: dict) -> Diagnostics:
-        """Put back a state from `get_state` (same particles, same parameters)."""
+        """Put back a state from `get_state` (same parameters). Its particles may differ in
+        number and ids from this simulation's (particles that came and went): the set is
+        replaced by the state's. A state without ids (an older checkpoint) has ids 0..n-1."""
         s = self._solver
-        n, dim = self.n_fluid, self.dim
-        for key, shape in (("position", (n, dim)), ("velocity", (n, dim)), ("density", (n,))):
+        dim = self.dim
+        m = len(state["id"]) if "id" in state else len(state["position"])
+        for key, shape in (("position", (m, dim)), ("velocity", (m, dim)), ("density", (m,))):
             if np.shape(state[key]) != shape:
                 raise ValueError(f"set_state: {key} has shape {np.shape(state[key])}, expected {shape}")
-        ids = np.array(s.id())
+        want = np.asarray(state.get("id", np.arange(m)), dtype=np.uint32)
+        if len(want) != m or np.any(np.diff(want.astype(np.int64)) <= 0):
+            raise ValueError("set_state: id must hold one id per particle, in increasing order")
+        if m != self.n_fluid or not np.array_equal(np.sort(np.array(s.id())), want):
+            s.reset_particles(want, _soa(state["position"], dim, m, "position"), _soa(state["velocity"], dim, m, "velocity"),
+                              np.ascontiguousarray(state["density"], dtype=_REAL))
+        s.set_next_id(int(state.get("next_id", max(int(want[-1]) + 1, int(s.next_id)))))
+        s.set_crossed_removed(int(state.get("crossed_removed", 0)))
+        at = np.searchsorted(want, np.array(s.id()))  # each slot's row of the state
 
         def put(field, values):  # into the engine's memory, whichever backend's it is
             s.set_field(field, np.ascontiguousarray(values, dtype=np.uint8 if field == "crossed_ever" else _REAL))
 
-        put("pos", np.asarray(state["position"]).T[:, ids])
-        put("vel", np.asarray(state["velocity"]).T[:, ids])
-        put("rho", np.asarray(state["density"])[ids])
+        put("pos", np.asarray(state["position"]).T[:, at])
+        put("vel", np.asarray(state["velocity"]).T[:, at])
+        put("rho", np.asarray(state["density"])[at])
         if "crossed_ever" in state:
-            put("crossed_ever", state["crossed_ever"])
+            put("crossed_ever", np.asarray(state["crossed_ever"])[at])
         if "vorticity" in state and s.vorticity() is not None:  # alpha_vor's lagged state
-            put("vorticity", np.asarray(state["vorticity"])[ids])
+            put("vorticity", np.asarray(state["vorticity"])[at])
         if "xsph_correction" in state and s.xsph_correction() is not None:  # xsph_continuity's lagged state
-            put("xsph_correction", np.asarray(state["xsph_correction"]).T[:, ids])
+            put("xsph_correction", np.asarray(state["xsph_correction"]).T[:, at])
         if "kernel_correction" in state and s.kernel_correction() is not None:  # kernel_correction's lagged B
-            put("kernel_correction", np.asarray(state["kernel_correction"]).T[:, ids])
+            put("kernel_correction", np.asarray(state["kernel_correction"]).T[:, at])
         for key, _, setter, fresh in _BOOKS:  # an older checkpoint without one: a fresh run's (E0 from this state)
             getattr(s, setter)(float(state.get(key, fresh)))
         s.set_time(float(state["t"]))
@@ -389,6 +403,31 @@ class Simulation:
         s.sync()
         self._diag = self._read_diagnostics()
         return self._diag
+
+    # ---- particles that join and leave ----
+    def add_particles(self, pos, vel=None, rho=None) -> np.ndarray:
+        """Fluid particles join the run (m, dim positions; velocities default 0, densities
+        rho0); returns their ids, which no particle had before. Views from `fields` taken
+        before are stale after it."""
+        pos = np.asarray(pos, dtype=float).reshape(-1, self.dim)
+        m = len(pos)
+        vel = np.zeros_like(pos) if vel is None else np.asarray(vel, dtype=float).reshape(m, self.dim)
+        rho = np.full(m, self.params.rho0) if rho is None else np.asarray(rho, dtype=float).reshape(m)
+        if not np.all(np.isfinite(rho)) or np.any(rho <= 0):
+            raise ValueError("add_particles: densities must be finite and positive")
+        first = int(self._solver.next_id)
+        self._solver.add_particles(_soa(pos, self.dim, m, "pos"), _soa(vel, self.dim, m, "vel"),
+                                   np.ascontiguousarray(rho, dtype=_REAL))
+        self._diag = self._read_diagnostics()
+        return np.arange(first, first + m, dtype=np.uint32)
+
+    def remove_particles(self, ids) -> int:
+        """The fluid particles of these ids leave the run (ids not present are ignored);
+        returns how many are left."""
+        gone = np.isin(np.array(self._solver.id()), np.asarray(ids, dtype=np.int64)).astype(np.uint8)
+        left = self._solver.remove_particles(gone)
+        self._diag = self._read_diagnostics()
+        return int(left)
 
     # ---- pressure probes ----
     def set_probes(self, points, interval: float = 0.0, S_min: float = 0.1, kinds=None, radius=None,

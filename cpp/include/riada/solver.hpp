@@ -56,6 +56,25 @@ class Solver {
   // Call after writing fields through the views: re-derives max|v|, cs, diagnostics.
   void sync();
   Index n_fluid() const { return fl_.n; }
+  Index capacity() const { return fl_.cap; }  // the stride of the fluid fields (>= n_fluid)
+  // the id the next particle to join gets (ids are unique, never reused; in checkpoints)
+  std::uint64_t next_id() const { return fl_.next_id; }
+  void set_next_id(std::uint64_t k) { fl_.next_id = k, ++version_; }
+  // particles that had crossed a wall and have left the store since t = 0 (in checkpoints)
+  std::uint64_t crossed_removed() const { return fl_.crossed_removed; }
+  void set_crossed_removed(std::uint64_t k) { fl_.crossed_removed = k, ++version_; }
+  // Particles join (host SoA blocks; rho may be empty: rho0), with new ids; sorted in.
+  void add_particles(const std::vector<Real>& pos, const std::vector<Real>& vel, const std::vector<Real>& rho);
+  // The particles of the current (sorted) order flagged in `gone` (one byte each) leave
+  // the store; returns how many are left.
+  Index remove_particles(const std::vector<std::uint8_t>& gone);
+  // The particle set replaced by another (a checkpoint's): ids, positions, velocities
+  // (SoA blocks of the new count) and densities; lagged model states start fresh, and
+  // the fields set_field writes come after it.
+  void reset_particles(const std::vector<Index>& id, const std::vector<Real>& pos, const std::vector<Real>& vel,
+                       const std::vector<Real>& rho);
+  // Capacity for at least c particles (views taken before are stale).
+  void reserve(Index c) { fl_.reserve(c), ++version_; }
   Index n_boundary() const { return bd_.nb; }
   Index n_active() const { return fl_.n_active; }
   // writable views of the state: handing one out counts as a change (diagnostics re-measured)
@@ -109,10 +128,11 @@ class Solver {
   const Real* wall_pos() const { return bd_.wpos.data(); }
   std::vector<Real> wall_normal() const { return bd_.wall_normal(); }
   std::vector<Real> pressure() const;  // Tait EOS at the current cs
-  // positions, velocities (Dim blocks) and densities in particle-id order, on the host
-  // (whatever memory the backend keeps them in)
+  // positions, velocities (Dim blocks of n) and densities in ascending particle id, and
+  // the ids, on the host (whatever memory the backend keeps them in)
   struct HostState {
     std::vector<Real> pos, vel, rho;
+    std::vector<Index> id;
   };
   HostState host_state() const;
   std::size_t bytes_allocated() const { return fl_.bytes() + bd_.bytes() + probes_.bytes(); }

@@ -21,7 +21,10 @@ import numpy as np
 from ..errors import DamagedRunFile
 from .atomic import atomic_path
 
-FORMAT = "riada-checkpoint-1"
+# 2: the particles' ids, the next id and crossed_removed (particles come and go); 1 is
+# read as ids 0..n-1
+FORMAT = "riada-checkpoint-2"
+_READABLE = ("riada-checkpoint-1", FORMAT)
 _ARRAYS = ("position", "velocity", "density")  # what every checkpoint holds, at least
 _SCALARS = ("t", "steps")
 
@@ -75,7 +78,7 @@ def read_checkpoint(path: str | Path) -> tuple[dict, dict]:
     path = Path(path)
     try:
         with h5py.File(path, "r") as f:
-            if f.attrs.get("format") != FORMAT:
+            if f.attrs.get("format") not in _READABLE:
                 raise DamagedRunFile(f"{path}: not a riada checkpoint (format {f.attrs.get('format')!r})")
             meta = json.loads(f.attrs["meta"])
             g = f["state"]

@@ -30,16 +30,12 @@ struct DummyPressure {
   Real p_min;
   Real* p_out;    // p_w
   Real* rho_out;  // rho_w = Tait density of p_w
-  // the no-slip velocity of the laminar term, 2 v_w - v~ with v~ the Shepard average of
-  // the fluid's velocity (v_w = 0: fixed walls), Dim blocks; nullptr: not wanted
-  Real* vel_out = nullptr;
 
-  // p_w of dummy w (floored), from the fluid as it is now; and its no-slip velocity
+  // p_w of dummy w (floored), from the fluid as it is now
   RIADA_HD Real pressure(Index w) const {
     const Vec<Dim> rw = dummy.r(w);
     const Real supp2 = kernel.support() * kernel.support();
     Real S = Real(0), num = Real(0);
-    Vec<Dim> vs = Vec<Dim>::zero();
     int c[Dim] = {};
     if (grid.coords(rw, c)) {
       // the fluid within 2h, through the backend's walk of neighbors/wall_walk.hpp
@@ -49,10 +45,8 @@ struct DummyPressure {
         const Real rho_f = fluid.rho[f];
         num += (eos.pressure(rho_f) + rho_f * dot(gravity, rwf)) * W;
         S += W;
-        if (vel_out) vs += fluid.v(f) * W;
       });
     }
-    if (vel_out) particles::store<Dim>(vel_out, dummy.n, w, S > Real(0) ? vs * (Real(-1) / S) : vs);
     const Real p = S > Real(0) ? num / S : Real(0);
     return p < p_min ? p_min : p;
   }

@@ -79,9 +79,6 @@ struct MdbcDensity {
   Real mass, p_min;
   Real* p_out;    // p_w
   Real* rho_out;  // rho_w
-  // the no-slip velocity of the laminar term, 2 v_w - v_g with v_g the Shepard average
-  // of the fluid's velocity at the ghost node (v_w = 0: fixed walls); nullptr: not wanted
-  Real* vel_out = nullptr;
 
   // rho_w of dummy w from the fluid around its ghost node (rho0 when it has none)
   RIADA_HD Real density(Index w) const {
@@ -89,7 +86,6 @@ struct MdbcDensity {
     const Real supp2 = kernel.support() * kernel.support();
     constexpr int N = Dim + 1;
     Real A[N][N] = {}, b[N] = {};
-    Vec<Dim> vs = Vec<Dim>::zero();
     int c[Dim] = {};
     if (grid.coords(rg, c)) {
       const particles::BoundaryView<Dim> near{fluid.pos, nullptr, fluid.n};
@@ -99,7 +95,6 @@ struct MdbcDensity {
         const Real V = mass / fluid.rho[f];
         A[0][0] += V * W;
         b[0] += mass * W;
-        if (vel_out) vs += fluid.v(f) * (V * W);
         for (int j = 0; j < Dim; ++j) A[0][1 + j] -= V * rgf[j] * W;  // r_f - r_g = -r_gf
         for (int i = 0; i < Dim; ++i) {
           const Real gW = F * rgf[i];
@@ -109,7 +104,6 @@ struct MdbcDensity {
         }
       });
     }
-    if (vel_out) particles::store<Dim>(vel_out, dummy.n, w, A[0][0] > Real(0) ? vs * (Real(-1) / A[0][0]) : vs);
     if (A[0][0] <= Real(0)) return eos.rho0;  // a dry ghost
     const Real shepard = b[0] / A[0][0];
     Real x[N] = {};

@@ -50,9 +50,9 @@ void sort_fixed(const neighbors::CellGrid<Dim>& grid, const char* what, std::vec
     for (Index i = 0; i < n; ++i) id[i] = i;
     H::counting_sort(key.data(), n, grid.ncells + 1, cell_start.data(), perm.data(), slot.data(), id.data());
     std::vector<Real> tmp(n);
-    permute<H>(pos, perm.data(), n, tmp.data());
-    permute<H>(normal, perm.data(), n, tmp.data());
-    if (more && !more->empty()) permute<H>(*more, perm.data(), n, tmp.data());
+    permute<H>(pos, perm.data(), n, n, tmp.data());
+    permute<H>(normal, perm.data(), n, n, tmp.data());
+    if (more && !more->empty()) permute<H>(*more, perm.data(), n, n, tmp.data());
   }
   nrm.resize(normal.size());
   for (std::size_t k = 0; k < normal.size(); ++k) nrm[k] = particles::quantize_normal(normal[k]);

@@ -6,6 +6,7 @@
 
 #include "riada/config.hpp"
 #include "riada/interactions/dummy_pressure.hpp"
+#include "riada/interactions/dummy_velocity.hpp"
 #include "riada/interactions/mdbc_density.hpp"
 #include "riada/interactions/probe.hpp"
 #include "riada/interactions/wall_loads.hpp"
@@ -79,6 +80,10 @@ struct Context {
   // mDBC: rho_w, p_w of the dummies from the fluid around their ghost nodes
   interactions::MdbcDensity<Dim, Kernel, Walk> mdbc_density() const {
     return {kernel, eos, grid, cell_start, fluid, dummy, dummy_ghost, mass, dummy_p_min, dummy_p, dummy_rho};
+  }
+  // the laminar term's no-slip dummy velocities, averaged at the ghost nodes (mDBC) or at the dummies
+  interactions::DummyNoSlipVelocity<Dim, Kernel, Walk> dummy_velocity(bool at_ghosts) const {
+    return {kernel, grid, cell_start, fluid, dummy, at_ghosts ? dummy_ghost : nullptr, nullptr};
   }
   interactions::WallLoads<Dim, Walk> wall_loads() const { return {lj, grid, wall_cell_start, fluid, wall, mass}; }
   interactions::DummyWallLoads<Dim, Kernel, Walk> dummy_wall_loads() const {

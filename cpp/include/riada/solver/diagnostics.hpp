@@ -43,16 +43,15 @@ struct Clock {
 };
 
 // The wall-side check of every active particle (interactions/wall_side.hpp): behind[]
-// by sorted index, and the ids that ever crossed. Inactive particles: never behind.
+// and the particles that ever crossed. Inactive particles: never behind.
 template <int Dim, class B, class WallSide>
 void check_wall_side(const WallSide& ws, FluidStore<Dim, B>& fl) {
   std::uint8_t* behind = fl.behind.data();
   std::uint8_t* ever = fl.crossed_ever.data();
-  const Index* id = fl.id.data();
   const Index na = fl.n_active;
   B::parallel_for(fl.n, RIADA_LAMBDA(std::int64_t i) {
     behind[i] = i < na ? ws(static_cast<Index>(i)) : 0;
-    if (behind[i]) ever[id[i]] = 1;  // ids are distinct: one writer each
+    if (behind[i]) ever[i] = 1;
   });
 }
 
@@ -60,7 +59,7 @@ void check_wall_side(const WallSide& ws, FluidStore<Dim, B>& fl) {
 template <int Dim, class B>
 Sums mechanical_energy(FluidStore<Dim, B>& fl, double m, const double* gravity) {
   const Real *pos = fl.pos.data(), *vel = fl.vel.data();
-  const Index n = fl.n;
+  const Index n = fl.cap;  // the stride
   const double g[3] = {gravity[0], gravity[1], gravity[2]};
   return B::reduce(
       fl.n_active, Sums{},
@@ -122,7 +121,7 @@ void measure(Diagnostics& d, const Ctx& ctx, FluidStore<Dim, B>& fl, Index n_bou
   const std::uint8_t *behind = fl.behind.data(), *ever = fl.crossed_ever.data();
   d.n_behind_wall = B::reduce(
       na, Index(0), RIADA_LAMBDA(std::int64_t i) { return Index(behind[i]); }, RIADA_LAMBDA(Index x, Index y) { return x + y; });
-  d.n_crossed_ever = B::reduce(
+  d.n_crossed_ever = static_cast<Index>(fl.crossed_removed) + B::reduce(
       n, Index(0), RIADA_LAMBDA(std::int64_t i) { return Index(ever[i]); }, RIADA_LAMBDA(Index x, Index y) { return x + y; });
   d.e_injected = clk.delta_e;
   d.e_withheld = clk.e_withheld;
