@@ -172,6 +172,7 @@ void bind_solver(nb::module_& m, const char* name) {
             else if (field == "vel") put(s.vel(), Dim, Real{});
             else if (field == "rho") put(s.rho(), 1, Real{});
             else if (field == "crossed_ever") put(s.crossed_ever(), 1, std::uint8_t{});
+            else if (field == "zone" && s.zone()) put(s.zone(), 1, std::uint8_t{});
             else if (field == "vorticity" && s.vorticity()) put(s.vorticity(), 1, Real{});
             else if (field == "xsph_correction" && s.xsph_correction()) put(s.xsph_correction(), Dim, Real{});
             else if (field == "kernel_correction" && s.kernel_correction()) put(s.kernel_correction(), kNc, Real{});
@@ -188,6 +189,22 @@ void bind_solver(nb::module_& m, const char* name) {
       .def("set_params", &S::set_params, "params"_a)
       .def("sync", &S::sync)
       .def_prop_ro("next_id", &S::next_id)
+      .def("set_open_boundaries", &S::set_open_boundaries, "specs"_a, "zone"_a,
+           "the open boundaries, and each particle's zone in the current order (0 fluid, k + 1 boundary k's buffer)")
+      .def_prop_ro("n_open_boundaries", &S::n_open_boundaries)
+      .def("zone", [](S& s) -> nb::object {
+        if (!s.zone()) return nb::none();
+        return nb::cast(field_array<Backend>(s.zone(), {static_cast<size_t>(s.n_fluid())}, nb::find(&s)));
+      })
+      .def("open_books", [](S& s) {
+        const auto& b = s.open_books();
+        nb::dict d;
+        d["mass_in"] = b.mass_in, d["mass_out"] = b.mass_out, d["e_in"] = b.e_in, d["e_out"] = b.e_out;
+        return d;
+      })
+      .def("set_open_books", [](S& s, std::vector<double> mass_in, std::vector<double> mass_out, std::vector<double> e_in,
+                                std::vector<double> e_out) { s.set_open_books({mass_in, mass_out, e_in, e_out}); },
+           "mass_in"_a, "mass_out"_a, "e_in"_a, "e_out"_a)
       .def("set_next_id", &S::set_next_id, "k"_a)
       .def_prop_ro("crossed_removed", &S::crossed_removed)
       .def("set_crossed_removed", &S::set_crossed_removed, "k"_a)
@@ -448,6 +465,27 @@ NB_MODULE(RIADA_MODULE, m) {
       .value("ok", riada::Status::ok)
       .value("non_finite", riada::Status::non_finite)
       .value("dt_collapse", riada::Status::dt_collapse);
+
+  using OB = riada::OpenBoundarySpec;
+  auto arr3 = [](double* a) { return std::vector<double>(a, a + 3); };
+  auto set3 = [](double* a, const std::vector<double>& v, const char* what) {
+    if (v.size() != 3) throw std::invalid_argument(std::string(what) + " needs 3 components");
+    for (int i = 0; i < 3; ++i) a[i] = v[i];
+  };
+  nb::class_<OB>(m, "OpenBoundarySpec")
+      .def(nb::init<>())
+      .def_rw("inlet", &OB::inlet)
+      .def_prop_rw("at", [arr3](OB& o) { return arr3(o.at); }, [set3](OB& o, std::vector<double> v) { set3(o.at, v, "at"); })
+      .def_prop_rw("normal", [arr3](OB& o) { return arr3(o.normal); },
+                   [set3](OB& o, std::vector<double> v) { set3(o.normal, v, "normal"); })
+      .def_prop_rw("lo", [arr3](OB& o) { return arr3(o.lo); }, [set3](OB& o, std::vector<double> v) { set3(o.lo, v, "lo"); })
+      .def_prop_rw("hi", [arr3](OB& o) { return arr3(o.hi); }, [set3](OB& o, std::vector<double> v) { set3(o.hi, v, "hi"); })
+      .def_rw("depth", &OB::depth)
+      .def_rw("imposed_velocity", &OB::imposed_velocity)
+      .def_rw("imposed_density", &OB::imposed_density)
+      .def_rw("level", &OB::level)
+      .def_rw("t", &OB::t)
+      .def_rw("U", &OB::U);
 
   using P = riada::SolverParams;
   nb::class_<P>(m, "SolverParams")

@@ -7,6 +7,7 @@
 #include "solver_stage.hpp"
 #include "solver_queries.hpp"
 #include "solver_particles.hpp"
+#include "solver_open.hpp"
 
 namespace riada {
 

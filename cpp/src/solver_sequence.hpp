@@ -175,6 +175,7 @@ Status Solver<Dim, Kernel, B>::step_once(double dt_cap) {
   double dt = 0.0;
   for (int stage = 0; stage < integrators::kTvdRk3Stages; ++stage) {
     if (stage > 0) sort_fluid();
+    if (!ob_.empty()) impose_open(stage == 0 ? clk_.t : stage == 1 ? clk_.t + dt : clk_.t + 0.5 * dt);  // the stage's time
     compute_stage_fields();
     const bool shift = p_.shifting_A > 0 && stage == integrators::kTvdRk3Stages - 1;
     gather_rates(stage == 0, shift, p_.viscosity == Viscosity::alpha_vor);
@@ -189,6 +190,7 @@ Status Solver<Dim, Kernel, B>::step_once(double dt_cap) {
   if (nonfinite_ == 0 && p_.cs_keep_pressure && clk_.cs != cs_before) keep_pressure(cs_before);
   if (nonfinite_ > 0) return restore_last_good(dt, before);
   clk_.t += dt;
+  if (!ob_.empty()) open_transfer();  // after the last check: the particle set changes
   clk_.dt = dt;
   ++clk_.steps;
   return Status::ok;

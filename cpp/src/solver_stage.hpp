@@ -151,6 +151,18 @@ void Solver<Dim, Kernel, B>::gather_rates(bool wall_check, bool shift, bool vort
     if (w) w[i] = Real(0);
     behind[i] = 0;
   });
+  if (!fl_.zone.empty()) {  // open boundaries: a buffer particle moves with its imposed or extrapolated velocity
+    const std::uint8_t* zone = fl_.zone.data();
+    B::parallel_for(na, RIADA_LAMBDA(std::int64_t i) {
+      if (!zone[i]) return;
+      for (int d = 0; d < Dim; ++d) {
+        drdt[d * n + i] = vel[d * n + i], dvdt[d * n + i] = Real(0);
+        if (xc) xc[d * n + i] = Real(0);
+      }
+      drho[i] = Real(0);
+      if (dudt) dudt[i] = Real(0);
+    });
+  }
 }
 
 template <int Dim, class Kernel, backend::Backend B>

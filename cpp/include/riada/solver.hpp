@@ -19,6 +19,7 @@
 #include "riada/backend/openmp.hpp"
 #include "riada/config.hpp"
 #include "riada/interactions/fluid_rates.hpp"
+#include "riada/interactions/open_boundary.hpp"
 #include "riada/neighbors/cell_grid.hpp"
 #include "riada/physics/alpha_vor.hpp"
 #include "riada/physics/shifting.hpp"
@@ -73,6 +74,18 @@ class Solver {
   // the fields set_field writes come after it.
   void reset_particles(const std::vector<Index>& id, const std::vector<Real>& pos, const std::vector<Real>& vel,
                        const std::vector<Real>& rho);
+  // Open boundaries (interactions/open_boundary.hpp): the boundaries, and each particle's
+  // zone in the current (sorted) order (0 fluid, k + 1 a buffer particle of boundary k).
+  void set_open_boundaries(std::vector<OpenBoundarySpec> specs, const std::vector<std::uint8_t>& zone);
+  std::size_t n_open_boundaries() const { return ob_.size(); }
+  std::uint8_t* zone() { return ++version_, fl_.zone.empty() ? nullptr : fl_.zone.data(); }
+  // per boundary, since t = 0: fluid mass in through it and out through it (kg), and the
+  // energy m (|v|^2/2 - g.r) those particles carried (J); in checkpoints
+  struct OpenBooks {
+    std::vector<double> mass_in, mass_out, e_in, e_out;
+  };
+  const OpenBooks& open_books() const { return books_; }
+  void set_open_books(const OpenBooks& b);
   // Capacity for at least c particles (views taken before are stale).
   void reserve(Index c) { fl_.reserve(c), ++version_; }
   Index n_boundary() const { return bd_.nb; }
@@ -180,6 +193,9 @@ class Solver {
   void scan_state();                     // max |v|, non-finite count, cs for the next step
   Status restore_last_good(double dt, const solver::Clock& before);
   Status step_once(double dt_cap);
+  interactions::OpenZones<Dim> zones_at(double t) const;  // the open boundaries at time t
+  void impose_open(double t);   // velocity and density of the buffer particles at time t
+  void open_transfer();         // buffer -> fluid -> buffer, new and leaving particles, books
 
  private:
   SolverParams p_;
@@ -193,6 +209,8 @@ class Solver {
   backend::GatherWalk walk_ = backend::GatherWalk::vector;
   std::array<std::int64_t, 2> gather_passes_ = {0, 0};
   Diagnostics diag_;
+  std::vector<OpenBoundarySpec> ob_;
+  OpenBooks books_;
   std::uint64_t version_ = 1, diag_version_ = 0;  // the state's version, and that of diag_
 };
 

@@ -17,6 +17,7 @@
 #if !defined(RIADA_SOLVER_PART) || RIADA_SOLVER_PART == 3
 #include "../solver_queries.hpp"
 #include "../solver_particles.hpp"
+#include "../solver_open.hpp"
 #endif
 
 #define RIADA_CUDA_IF_2(...) __VA_ARGS__

@@ -21,50 +21,13 @@
 #pragma once
 
 #include "riada/config.hpp"
+#include "riada/interactions/corrected_fit.hpp"
 #include "riada/neighbors/cell_grid.hpp"
 #include "riada/neighbors/wall_walk.hpp"
 #include "riada/particles/fields.hpp"
 #include "riada/physics/eos.hpp"
 
 namespace riada::interactions {
-
-RIADA_HD Real abs_of(Real x) { return x < Real(0) ? -x : x; }
-
-// x of A x = b for a small dense system (N = Dim + 1), Gaussian elimination with partial
-// pivoting; returns det(A) (0 when a pivot vanishes; x is then left as it was).
-template <int N>
-RIADA_HD Real solve_small(Real (&A)[N][N], Real (&b)[N], Real (&x)[N]) {
-  Real det = Real(1);
-  for (int k = 0; k < N; ++k) {
-    int piv = k;
-    for (int i = k + 1; i < N; ++i)
-      if (abs_of(A[i][k]) > abs_of(A[piv][k])) piv = i;
-    if (A[piv][k] == Real(0)) return Real(0);
-    if (piv != k) {
-      for (int j = 0; j < N; ++j) {
-        const Real t = A[k][j];
-        A[k][j] = A[piv][j];
-        A[piv][j] = t;
-      }
-      const Real t = b[k];
-      b[k] = b[piv];
-      b[piv] = t;
-      det = -det;
-    }
-    det *= A[k][k];
-    for (int i = k + 1; i < N; ++i) {
-      const Real m = A[i][k] / A[k][k];
-      for (int j = k; j < N; ++j) A[i][j] -= m * A[k][j];
-      b[i] -= m * b[k];
-    }
-  }
-  for (int i = N - 1; i >= 0; --i) {
-    Real s = b[i];
-    for (int j = i + 1; j < N; ++j) s -= A[i][j] * x[j];
-    x[i] = s / A[i][i];
-  }
-  return det;
-}
 
 template <int Dim, class Kernel, class Walk = neighbors::DirectWalk>
 struct MdbcDensity {
@@ -84,31 +47,20 @@ struct MdbcDensity {
   RIADA_HD Real density(Index w) const {
     const Vec<Dim> rg = particles::load<Dim>(ghost, dummy.n, w);
     const Real supp2 = kernel.support() * kernel.support();
-    constexpr int N = Dim + 1;
-    Real A[N][N] = {}, b[N] = {};
+    CorrectedFit<Dim, 1> fit;
     int c[Dim] = {};
     if (grid.coords(rg, c)) {
       const particles::BoundaryView<Dim> near{fluid.pos, nullptr, fluid.n};
       neighbors::for_each_wall_within<Walk>(grid, cell_start, near, rg, c, supp2, [&](Index f, const Vec<Dim>& rgf, Real r2) {
         const Real r = sqrt(r2);
-        const Real W = kernel.w(r), F = kernel.f(r);  // grad_g W_gf = F r_gf
-        const Real V = mass / fluid.rho[f];
-        A[0][0] += V * W;
-        b[0] += mass * W;
-        for (int j = 0; j < Dim; ++j) A[0][1 + j] -= V * rgf[j] * W;  // r_f - r_g = -r_gf
-        for (int i = 0; i < Dim; ++i) {
-          const Real gW = F * rgf[i];
-          A[1 + i][0] += V * gW;
-          b[1 + i] += mass * gW;
-          for (int j = 0; j < Dim; ++j) A[1 + i][1 + j] -= V * rgf[j] * gW;
-        }
+        const Real Vf[1] = {mass};  // V_f rho_f
+        fit.add(mass / fluid.rho[f], kernel.w(r), kernel.f(r), rgf, Vf);
       });
     }
-    if (A[0][0] <= Real(0)) return eos.rho0;  // a dry ghost
-    const Real shepard = b[0] / A[0][0];
-    Real x[N] = {};
-    const Real det = solve_small<N>(A, b, x);
-    if (!(abs_of(det) >= det_min)) return shepard;
+    if (fit.dry()) return eos.rho0;  // a dry ghost
+    const Real shepard = fit.shepard(0);
+    Real x[Dim + 1] = {};
+    if (!(abs_of(fit.solve(0, x)) >= det_min)) return shepard;
     const Vec<Dim> rw = dummy.r(w);
     Real rho = x[0];
     for (int d = 0; d < Dim; ++d) rho += (rw[d] - rg[d]) * x[1 + d];

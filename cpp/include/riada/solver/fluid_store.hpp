@@ -58,6 +58,7 @@ struct FluidStore {
   // particle; an inlet making 1e5 a second takes 11 simulated hours to reach it)
   std::uint64_t next_id = 0;
   Buf<std::uint8_t> gone;            // 1: leaves the store at the next sort (allocated on first use)
+  Buf<std::uint8_t> zone;            // open boundaries: 0 fluid, k + 1 a buffer particle of boundary k (else empty)
   std::uint64_t crossed_removed = 0;  // particles that had crossed a wall and have left since
 
   // host arrays in (SoA blocks of n, no spare capacity); rho may be empty (rho0 everywhere)
@@ -176,6 +177,7 @@ struct FluidStore {
     permute<B>(rho0, pm, n, cap, tmp);
     permute<B>(id, pm, n, cap, slot.data());
     permute<B>(crossed_ever, pm, n, cap, behind.data());  // behind: rewritten by the next wall-side check
+    permute<B>(zone, pm, n, cap, behind.data());
     permute<B>(vort, pm, n, cap, tmp);
     permute<B>(xsc, pm, n, cap, tmp);
     permute<B>(kgc, pm, n, cap, tmp);  // kgcL is dead at a sort (consumed right after its gather)
@@ -205,10 +207,7 @@ struct FluidStore {
   void append(const std::vector<Real>& p, const std::vector<Real>& v, const std::vector<Real>& r, double rho_0) {
     const Index m = static_cast<Index>(p.size() / Dim);
     if (m == 0) return;
-    if (static_cast<std::uint64_t>(n) + m > cap) {
-      const std::uint64_t want = std::max<std::uint64_t>(std::uint64_t(n) + m, std::uint64_t(cap) + cap / 2 + 64);
-      reserve(static_cast<Index>(std::min<std::uint64_t>(want, 0xffffffffu)));
-    }
+    make_room(m);
     auto put = [&](Buf<Real>& f, const std::vector<Real>& host, int blocks) {
       for (int d = 0; d < blocks; ++d)
         B::store(host.data() + static_cast<std::size_t>(d) * m, m, f.data() + static_cast<std::size_t>(d) * cap + n);
@@ -222,15 +221,31 @@ struct FluidStore {
     std::vector<Index> ids(m);
     for (Index i = 0; i < m; ++i) ids[i] = static_cast<Index>(next_id + i);
     B::store(ids.data(), m, id.data() + n);
-    B::fill(crossed_ever.data() + n, m, std::uint8_t(0));
-    B::fill(behind.data() + n, m, std::uint8_t(0));
-    if (!dudt.empty()) B::fill(dudt.data() + n, m, Real(0));
-    if (!vort.empty()) B::fill(vort.data() + n, m, Real(0));
-    for (int d = 0; d < Dim && !xsc.empty(); ++d) B::fill(xsc.data() + static_cast<std::size_t>(d) * cap + n, m, Real(0));
-    for (int k = 0; k < physics::KernelCorrection<Dim>::ncomp && !kgc.empty(); ++k)
-      B::fill(kgc.data() + static_cast<std::size_t>(k) * cap + n, m, k < Dim ? Real(1) : Real(0));
+    fresh_states(n, m);
     n += m;
     next_id += m;
+  }
+
+  // room for m more particles (capacity grown by half again when it runs out)
+  void make_room(Index m) {
+    if (static_cast<std::uint64_t>(n) + m > cap) {
+      const std::uint64_t want = std::max<std::uint64_t>(std::uint64_t(n) + m, std::uint64_t(cap) + cap / 2 + 64);
+      reserve(static_cast<Index>(std::min<std::uint64_t>(want, 0xffffffffu)));
+    }
+  }
+
+  // the per-particle states of a particle that has just joined, for slots [from, from + m)
+  // (its fields and id are the caller's): never behind a wall, fluid, lagged model states
+  // as at a fresh start
+  void fresh_states(Index from, Index m) {
+    B::fill(crossed_ever.data() + from, m, std::uint8_t(0));
+    B::fill(behind.data() + from, m, std::uint8_t(0));
+    if (!zone.empty()) B::fill(zone.data() + from, m, std::uint8_t(0));
+    if (!dudt.empty()) B::fill(dudt.data() + from, m, Real(0));
+    if (!vort.empty()) B::fill(vort.data() + from, m, Real(0));
+    for (int d = 0; d < Dim && !xsc.empty(); ++d) B::fill(xsc.data() + static_cast<std::size_t>(d) * cap + from, m, Real(0));
+    for (int k = 0; k < physics::KernelCorrection<Dim>::ncomp && !kgc.empty(); ++k)
+      B::fill(kgc.data() + static_cast<std::size_t>(k) * cap + from, m, k < Dim ? Real(1) : Real(0));
   }
 
   // Capacity c (>= n): every buffer laid out again with stride c, its n particles kept
@@ -248,7 +263,7 @@ struct FluidStore {
     restride(pos), restride(vel), restride(rho), restride(pos0), restride(vel0), restride(rho0);
     restride(drdt), restride(dvdt), restride(drho), restride(dudt), restride(prho2), restride(omega2), restride(gradc);
     restride(vort), restride(alpha), restride(xsc), restride(kgc), restride(kgcL);
-    restride(id), restride(key), restride(perm), restride(slot), restride(behind), restride(crossed_ever), restride(gone);
+    restride(id), restride(key), restride(perm), restride(slot), restride(behind), restride(crossed_ever), restride(gone), restride(zone);
     cap = c;
   }
 
@@ -277,7 +292,7 @@ struct FluidStore {
     auto b = [](const auto& v) { return v.capacity() * sizeof(typename std::decay_t<decltype(v)>::value_type); };
     return b(pos) + b(vel) + b(rho) + b(pos0) + b(vel0) + b(rho0) + b(drdt) + b(dvdt) + b(drho) + b(dudt) +
            b(prho2) + b(omega2) + b(gradc) + b(vort) + b(alpha) + b(xsc) + b(kgc) + b(kgcL) + b(id) + b(key) + b(perm) + b(slot) +
-           b(cell_start) + b(behind) + b(crossed_ever);
+           b(cell_start) + b(behind) + b(crossed_ever) + b(gone) + b(zone);
   }
 };
 

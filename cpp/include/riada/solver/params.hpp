@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "riada/config.hpp"
 #include "riada/physics/thermo_correction.hpp"
@@ -66,6 +67,19 @@ struct SolverParams {
   int periodic = 0;
   double periodic_shift[3][3] = {};
   double h() const { return h_factor * dp; }  // smoothing length
+};
+
+// One open boundary (interactions/open_boundary.hpp, docs/theory/open_boundaries.md), as
+// the Python layer fills it: the plane, its buffer, and the laws of velocity and density.
+struct OpenBoundarySpec {
+  bool inlet = true;
+  double at[3] = {}, normal[3] = {};  // a point of the plane; the unit normal into the domain
+  double lo[3] = {}, hi[3] = {};      // the box the buffer lies in
+  double depth = 0.0;                 // buffer depth behind the plane (m)
+  bool imposed_velocity = true;       // else extrapolated
+  bool imposed_density = true;        // hydrostatic below `level`; else extrapolated
+  double level = 0.0;                 // free-surface height (last axis, m)
+  std::vector<double> t, U;           // the normal speed U(t) into the domain (m/s), piecewise linear; one row: constant
 };
 
 enum class Status : int { ok = 0, non_finite = 1, dt_collapse = 2 };
