@@ -142,6 +142,8 @@ class Tank:
         nrm = np.clip(pts, lo, hi) - pts  # behind a face: towards the box
         flat = np.linalg.norm(nrm, axis=1) <= _TOL * dp
         nrm[flat] = on_face[flat]
+        walled = np.linalg.norm(nrm, axis=1) > 0  # a node on the edge of two open faces is on no wall
+        pts, nrm = pts[walled], nrm[walled]
         nrm /= np.linalg.norm(nrm, axis=1, keepdims=True)
         return pts, nrm
 

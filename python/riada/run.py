@@ -115,6 +115,13 @@ class Runner:
         self.direction = flow_direction(case.model_dump(mode="json"))  # which way front_x runs
         self.gauge_lines = []
         self.warnings: list[str] = []
+        # open boundaries (docs/theory/open_boundaries.md): the fluid's mass in the domain, and per
+        # boundary the mass in and out since t = 0 and the discharge over the interval before the row
+        self.open_names = list(getattr(sim, "open_names", []))
+        self.open_columns = (["m_fluid"] + [f"{c}_{b}" for b in self.open_names for c in ("m_in", "m_out", "Q")]
+                             if self.open_names else [])
+        self._last_books = None
+        self.m_fluid0 = sim.fluid_mass() if self.open_names else None
 
     # ---- bookkeeping ----
     def _meta(self, wall_s: float) -> dict:
@@ -146,6 +153,19 @@ class Runner:
         t_prev, steps_prev = self._last_row
         if diag.steps > steps_prev:
             d["dt_mean"] = (diag.t - t_prev) / (diag.steps - steps_prev)
+        if self.open_names:
+            books = self.sim.open_books()
+            d["m_fluid"] = self.sim.fluid_mass()
+            rho0 = self.sim.params.rho0
+            for k, name in enumerate(self.open_names):
+                d[f"m_in_{name}"], d[f"m_out_{name}"] = books["mass_in"][k], books["mass_out"][k]
+                if self._last_books is not None and diag.t > t_prev:
+                    net = (books["mass_in"][k] - self._last_books["mass_in"][k]
+                           - books["mass_out"][k] + self._last_books["mass_out"][k])
+                    # the discharge in the boundary's own direction: into the domain at an inlet, out at an outlet
+                    sign = 1.0 if self.case.open_boundaries[k].kind == "inlet" else -1.0
+                    d[f"Q_{name}"] = sign * net / (rho0 * (diag.t - t_prev))
+            self._last_books = {k: list(v) for k, v in books.items()}
         with _writing(self.series.path):
             self.series.write(d)
         self._last_row = (diag.t, diag.steps)
@@ -191,6 +211,16 @@ class Runner:
             info["warnings"] = self.warnings
         if self.gauge_lines:  # what each gauge's depth is measured from
             info["gauges"] = [g.as_dict() for g in self.gauge_lines]
+        if self.open_names:  # the mass balance: what the domain holds against what came in and went out
+            books = self.sim.open_books()
+            m, m_in, m_out = self.sim.fluid_mass(), sum(books["mass_in"]), sum(books["mass_out"])
+            info["mass_balance"] = {
+                "fluid_mass_0": self.m_fluid0, "fluid_mass": m, "mass_in": m_in, "mass_out": m_out,
+                "imbalance": (m - self.m_fluid0 - m_in + m_out) / self.m_fluid0 if self.m_fluid0 else None,
+                "boundaries": {name: {"mass_in": books["mass_in"][k], "mass_out": books["mass_out"][k],
+                                      "energy_in": books["e_in"][k], "energy_out": books["e_out"][k]}
+                               for k, name in enumerate(self.open_names)},
+                "energy_watch": "off: the buffers' pressure work on the fluid is not booked yet"}
         if write:
             with _writing(self.dir.run_json):
                 self.dir.write_info(info)
@@ -246,7 +276,7 @@ class Runner:
             self._last_row = (sim.time, sim.diagnostics.steps)
         try:
             with _writing(rd.timeseries):
-                self.series = TimeSeriesWriter(rd.timeseries, TIMESERIES_COLUMNS)
+                self.series = TimeSeriesWriter(rd.timeseries, TIMESERIES_COLUMNS + self.open_columns)
         except RunWriteError as e:
             if resume:
                 raise
@@ -381,7 +411,11 @@ class Runner:
     def _watch(self, e_budget0: float) -> None:
         sim, r = self.sim, self.case.run
         scale = energy_scale(e_budget0, sim.n_fluid * sim.mass, sim.params.gravity[: sim.dim], sim.domain)
-        self.watch = EnergyWatch(e_budget0, scale, r.max_energy_gain, r.stop_energy_gain)
+        # with open boundaries the fluid's energy changes by what comes and goes, and by the
+        # buffers' pressure work, which is not booked: the watch could only cry wolf
+        off = bool(self.open_names)
+        self.watch = EnergyWatch(e_budget0, scale, math.inf if off else r.max_energy_gain,
+                                 math.inf if off else r.stop_energy_gain)
 
     def _close_series(self) -> None:
         for f in (self.series, self.probes, self.gauges):

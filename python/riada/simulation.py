@@ -223,7 +223,31 @@ class Simulation:
             raise CaseError(f"case {case.name!r}: {e}") from None
         sim.case = case
         sim.built = p
+        if p.zone is not None:  # open boundaries: each particle's zone in the engine's order
+            from .case import open as open_bc
+
+            sim._solver.set_open_boundaries(open_bc.engine_specs(case),
+                                            np.ascontiguousarray(p.zone[np.array(sim._solver.id())], dtype=np.uint8))
+            sim.open_names = open_bc.names(case)
+            sim._diag = sim._read_diagnostics()
         return sim
+
+    open_names: list[str] = []  # the open boundaries' names (from a case)
+
+    def open_books(self) -> dict[str, list[float]] | None:
+        """Per open boundary since t = 0: mass in and out through it (kg), and the energy
+        m (|v|^2/2 - g.r) the particles carried across (J); None without open boundaries."""
+        if not self._solver.n_open_boundaries:
+            return None
+        return self._solver.open_books()
+
+    def fluid_mass(self) -> float:
+        """The mass of the fluid in the domain (kg): without the open boundaries' buffers."""
+        z = self._solver.zone()
+        n = self.n_fluid - self.diagnostics.n_out
+        if z is None:
+            return self.mass * n
+        return self.mass * int(np.count_nonzero(np.asarray(z)[:n] == 0))
 
     def run(self, out, t_end: float | None = None, resume: bool | str = False, callback=None) -> dict:
         """Run to `t_end` (default the case's run.t_end), writing the run folder `out`
@@ -360,7 +384,10 @@ class Simulation:
                 **({"xsph_correction": np.array(s.xsph_correction()[:, order].T)}
                    if s.xsph_correction() is not None else {}),
                 **({"kernel_correction": np.array(s.kernel_correction()[:, order].T)}
-                   if s.kernel_correction() is not None else {})}
+                   if s.kernel_correction() is not None else {}),
+                **({"zone": np.array(s.zone()[order]), **{f"open_{k}": np.asarray(v, float)
+                                                          for k, v in s.open_books().items()}}
+                   if s.zone() is not None else {})}
 
     def set_state(self, state: dict) -> Diagnostics:
         """Put back a state from `get_state` (same parameters). Its particles may differ in
@@ -383,7 +410,7 @@ class Simulation:
         at = np.searchsorted(want, np.array(s.id()))  # each slot's row of the state
 
         def put(field, values):  # into the engine's memory, whichever backend's it is
-            s.set_field(field, np.ascontiguousarray(values, dtype=np.uint8 if field == "crossed_ever" else _REAL))
+            s.set_field(field, np.ascontiguousarray(values, dtype=np.uint8 if field in ("crossed_ever", "zone") else _REAL))
 
         put("pos", np.asarray(state["position"]).T[:, at])
         put("vel", np.asarray(state["velocity"]).T[:, at])
@@ -396,6 +423,11 @@ class Simulation:
             put("xsph_correction", np.asarray(state["xsph_correction"]).T[:, at])
         if "kernel_correction" in state and s.kernel_correction() is not None:  # kernel_correction's lagged B
             put("kernel_correction", np.asarray(state["kernel_correction"]).T[:, at])
+        if s.zone() is not None:  # open boundaries: which particles are buffers, and the books
+            if "zone" not in state:
+                raise ValueError("set_state: the run has open boundaries but the state has no zones")
+            put("zone", np.asarray(state["zone"])[at])
+            s.set_open_books(*(list(map(float, state[f"open_{k}"])) for k in ("mass_in", "mass_out", "e_in", "e_out")))
         for key, _, setter, fresh in _BOOKS:  # an older checkpoint without one: a fresh run's (E0 from this state)
             getattr(s, setter)(float(state.get(key, fresh)))
         s.set_time(float(state["t"]))

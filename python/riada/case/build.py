@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from ..geometry import Tank, default_domain, fill_box, hydrostatic_density, parse_face
+from . import open as open_bc
 from . import periodic
 from .load import CaseError
 from .schema import Case, FluidBox, SolidBox, TankWalls, WallSTL
@@ -36,6 +37,7 @@ class Particles:
     dummy_normal: np.ndarray | None = None
     dummy_ghost: np.ndarray | None = None   # physics.boundary = "mdbc_english2022": each dummy's ghost node
     periodic: tuple[int, list[float]] = (0, [0.0] * 9)  # domain.periodic for the engine (case/periodic.py)
+    zone: np.ndarray | None = None  # open boundaries: 0 fluid, k + 1 boundary k's buffer (case/open.py)
     fluid_counts: list[int] = field(default_factory=list)   # per [[fluid]] table
     wall_counts: list[int] = field(default_factory=list)    # per [[walls]] table
     removed: list[int] = field(default_factory=list)        # fluid nodes carved out, per [[fluid]]
@@ -162,6 +164,24 @@ def _build(case: Case) -> Particles:
 
         near_wall = cKDTree(np.concatenate(stl_pos))
 
+    def clear(pts):
+        """Mask of the lattice nodes a fluid particle may take: inside a tank and clear of
+        its walls, outside solid boxes and closed STL obstacles, dp/2 from STL walls."""
+        ok = np.ones(len(pts), bool)
+        if tanks:
+            ok = np.zeros(len(pts), bool)
+            for _, t in tanks:
+                ok |= t.clear_of_walls(pts, 0.5 * dp)
+        for lo, hi in obstacles:
+            ok &= ~np.all((pts > lo) & (pts < hi), axis=1)
+        for mesh in stl_solids:
+            if ok.any():
+                ok[ok] = ~mesh.contains(pts[ok])
+        if near_wall is not None and ok.any():
+            d, _ = near_wall.query(pts[ok])
+            ok[ok] = d >= 0.5 * dp
+        return ok
+
     # fluid
     fpos, fvel, frho, counts, removed = [], [], [], [], []
     g = abs(p.gravity[-1])
@@ -189,18 +209,7 @@ def _build(case: Case) -> Particles:
                                 f"e.g. at {np.round(pts[k], 6).tolist()}: the fluid overlaps the tank walls "
                                 f"(tank {[round(float(x), 6) for x in tanks[0][1].lo]} .. {[round(float(x), 6) for x in tanks[0][1].hi]} "
                                 "after snapping to dp)")
-            keep = np.zeros(n0, bool)
-            for _, t in tanks:
-                keep |= t.clear_of_walls(pts, 0.5 * dp)
-            pts = pts[keep]
-        for lo, hi in obstacles:
-            pts = pts[~np.all((pts > lo) & (pts < hi), axis=1)]
-        for mesh in stl_solids:
-            if len(pts):
-                pts = pts[~mesh.contains(pts)]
-        if near_wall is not None and len(pts):
-            d, _ = near_wall.query(pts)
-            pts = pts[d >= 0.5 * dp]
+        pts = pts[clear(pts)] if len(pts) else pts
         if len(pts) == 0:
             raise CaseError(f"{where}: no fluid particles: the block is thinner than dp = {dp} m or lies "
                             "entirely inside a solid")
@@ -223,6 +232,17 @@ def _build(case: Case) -> Particles:
     _check_coincident(fpos, origin, dp)
     fluid_pos = np.concatenate(fpos)
     _check_clear_of_walls(fluid_pos, counts, wall_pos, wall_counts, dp)
+    fluid_vel = np.concatenate(fvel)
+    fluid_rho = np.concatenate(frho)
+    zone = None
+    if case.open_boundaries:  # the buffers: fluid nodes in them, and the lattice below each level
+        def hydrostatic(pts, level):
+            with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
+                return hydrostatic_density(pts, level, p.rho0, p.cs_min, g, p.gamma)
+
+        fluid_pos, fluid_vel, fluid_rho, zone, dropped = open_bc.buffers(
+            case, fluid_pos, fluid_vel, fluid_rho, lambda lo, hi: fill_box(lo, hi, dp, origin=origin), clear, hydrostatic)
+        open_bc.check_sides(case, fluid_pos, zone, wall_pos)
 
     # domain
     if case.domain.lo is not None:
@@ -239,12 +259,11 @@ def _build(case: Case) -> Particles:
         domain = (lo, hi)
     else:
         domain = default_domain(np.concatenate([fluid_pos, wall_pos] + ([] if dummy_pos is None else [dummy_pos])), p.h)
-    fluid_vel = np.concatenate(fvel)
     if case.run.perturb_velocity > 0:  # an ensemble member: the same case, other round-off
         rng = np.random.default_rng(case.run.perturb_seed)
         fluid_vel = fluid_vel + rng.uniform(-case.run.perturb_velocity, case.run.perturb_velocity, fluid_vel.shape)
-    return Particles(fluid_pos, fluid_vel, np.concatenate(frho), wall_pos, wall_nrm, domain, dummy_pos, dummy_nrm,
-                     dummy_ghost, periodic.engine_periodic(case), counts, wall_counts, removed, notes)
+    return Particles(fluid_pos, fluid_vel, fluid_rho, wall_pos, wall_nrm, domain, dummy_pos, dummy_nrm,
+                     dummy_ghost, periodic.engine_periodic(case), zone, counts, wall_counts, removed, notes)
 
 
 def _check_coincident(blocks: list[np.ndarray], origin, dp: float) -> None:

@@ -140,6 +140,33 @@ class Domain(_Strict):
         "its own component must be 0")
 
 
+class OpenBoundary(_Strict):
+    """An inflow or outflow boundary (docs/theory/open_boundaries.md): the plane through
+    `at` with the normal `normal` into the domain, and a buffer of `layers` dp behind it
+    within the box [lo, hi] (its bottom the bed's surface)."""
+
+    name: str = Field("", max_length=40, pattern=r"^[A-Za-z0-9_]*$",
+                      description="a name for its columns in the time series (default inlet0, outlet1, ...)")
+    kind: Literal["inlet", "outlet"] = Field(description="'inlet': water enters through it; 'outlet': water leaves")
+    at: Coords = Field(description="a point of the boundary's plane (m)")
+    normal: Coords = Field(description="the plane's normal, pointing into the domain (normalised here)")
+    lo: Coords = Field(description="lower corner of the box the buffer lies in (m)")
+    hi: Coords = Field(description="upper corner of that box (m)")
+    layers: int | None = Field(None, ge=1, le=20, description="buffer depth in particle layers; default the kernel "
+                               "support, ceil(2h / dp)")
+    velocity: float | Literal["extrapolated"] | None = Field(
+        None, description="inlet: the speed into the domain along the normal (m/s); outlet: 'extrapolated' (the default)")
+    velocity_table: str | None = Field(None, description="inlet: a CSV file of t (s), u (m/s) rows, the speed in "
+                                       "time (linear between rows), relative to the case file")
+    discharge: float | None = Field(None, gt=0, description="inlet: the discharge (m^3/s; 2D: m^2/s per metre of "
+                                    "width), from which the speed follows over the section below `level`")
+    density: Literal["hydrostatic", "extrapolated"] | None = Field(
+        None, description="'hydrostatic' below `level`, or 'extrapolated' from the fluid; default hydrostatic at an "
+        "inlet, extrapolated at an outlet")
+    level: float | None = Field(None, ge=-MAX_COORD, le=MAX_COORD, description="the water level at the boundary (m, "
+                                "last axis): the hydrostatic density, the inlet's initial buffer and its section")
+
+
 class Run(_Strict):
     t_end: float = Field(gt=0, description="simulated time to run to (s)")
     settle: float = Field(0.0, ge=0, description="seconds of dynamic relaxation before t = 0 (a fluid at rest "
@@ -272,6 +299,8 @@ class Case(_Strict):
     domain: Domain = Field(default_factory=Domain, description="the box particles must stay in")
     run: Run = Field(description="how long to run")
     output: Output = Field(default_factory=Output, description="what to write and when")
+    open_boundaries: list[OpenBoundary] = Field(default_factory=list, description="inflow and outflow boundaries "
+                                                "([[open_boundaries]] tables)")
     _base_dir: Path = PrivateAttr(default_factory=Path.cwd)  # STL paths are relative to it
     _source: str = PrivateAttr("<case>")  # the file it came from, for messages
 
@@ -334,7 +363,59 @@ class Case(_Strict):
         if (self.domain.lo is None) != (self.domain.hi is None):
             raise ValueError("domain: give both lo and hi, or neither")
         self._periodic_checks()
+        self._open_checks()
         return self
+
+    def _open_checks(self):
+        """[[open_boundaries]]: coordinates, what each imposes, inside the domain, no overlaps."""
+        import numpy as np
+
+        for i, b in enumerate(self.open_boundaries):
+            w = f"open_boundaries[{i}]"
+            for k in ("at", "normal", "lo", "hi"):
+                if len(getattr(b, k)) != self.dim:
+                    raise ValueError(f"{w}.{k} has {len(getattr(b, k))} coordinates but the case is {self.dim}D")
+            if any(h <= l for l, h in zip(b.lo, b.hi)):
+                raise ValueError(f"{w}: hi must exceed lo on every axis")
+            n = np.asarray(b.normal, float)
+            if not np.linalg.norm(n) > 0:
+                raise ValueError(f"{w}.normal is zero: give the direction into the domain")
+            given = [k for k in ("velocity", "velocity_table", "discharge") if getattr(b, k) is not None
+                     and not (k == "velocity" and b.velocity == "extrapolated")]
+            if b.kind == "inlet":
+                if len(given) != 1:
+                    raise ValueError(f"{w}: an inlet imposes its velocity by one of velocity (a number), "
+                                     f"velocity_table or discharge; {'none' if not given else ' and '.join(given)} given")
+                if b.velocity == "extrapolated":
+                    raise ValueError(f"{w}.velocity = 'extrapolated': an inlet imposes its velocity")
+                if isinstance(b.velocity, float) and b.velocity <= 0:
+                    raise ValueError(f"{w}.velocity = {b.velocity}: an inlet's speed into the domain must be positive")
+                if b.level is None:
+                    raise ValueError(f"{w}: an inlet needs level, the water level its buffer is filled to")
+            elif given:
+                raise ValueError(f"{w}: an outlet extrapolates its velocity; {given[0]} is for inlets")
+            density = b.density or ("hydrostatic" if b.kind == "inlet" else "extrapolated")
+            if density == "hydrostatic" and b.level is None:
+                raise ValueError(f"{w}.density = 'hydrostatic' needs level")
+            if b.discharge is not None:
+                axis = np.flatnonzero(np.abs(n) > 1e-9)
+                if len(axis) != 1 or axis[0] == self.dim - 1:
+                    raise ValueError(f"{w}.discharge needs a horizontal normal along an axis (the section is then "
+                                     "the box's width times the depth below level); give velocity instead")
+                if b.level <= b.lo[-1]:
+                    raise ValueError(f"{w}.level = {b.level} is not above the box's bottom lo[{self.dim - 1}] = "
+                                     f"{b.lo[-1]}: the section is dry")
+            if self.domain.lo is not None:
+                lo, hi = np.asarray(self.domain.lo), np.asarray(self.domain.hi)
+                if np.any(np.asarray(b.lo) < lo) or np.any(np.asarray(b.hi) > hi):
+                    raise ValueError(f"{w}: its box {b.lo} .. {b.hi} reaches outside the domain {list(lo)} .. {list(hi)}")
+            for j, c in enumerate(self.open_boundaries[:i]):
+                if all(max(b.lo[d], c.lo[d]) < min(b.hi[d], c.hi[d]) for d in range(self.dim)):
+                    raise ValueError(f"{w}: its box overlaps open_boundaries[{j}]'s; the buffers would mix")
+        if self.open_boundaries and self.physics.correction.kind != "none":
+            raise ValueError("open_boundaries with physics.correction.kind = "
+                             f"{self.physics.correction.kind!r}: the correction's energy books do not yet take "
+                             "the water that comes and goes; use kind = 'none'")
 
     def _periodic_checks(self):
         """domain.periodic and domain.shift against the axes, the box, the lattice and the tanks."""
