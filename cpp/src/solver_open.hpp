@@ -11,6 +11,7 @@
 
 #include "riada/interactions/open_boundary.hpp"
 #include "riada/solver.hpp"
+#include "require.hpp"
 
 namespace riada {
 
@@ -111,12 +112,12 @@ void Solver<Dim, Kernel, B>::open_transfer() {
         const interactions::OpenZone<Dim>& o = Z.z[k - 1];
         const Real s = o.s(x);
         if (s >= Real(0)) c = kEnter;
-        else if (s < -o.depth || !o.in_box(x)) c = kLeave;
+        else if (s < -o.depth * Real(1.001) || !o.in_box(x)) c = kLeave;  // (slack: a particle made on the far plane stays)
       } else {
         for (int j = 0; j < Z.count; ++j) {
           const interactions::OpenZone<Dim>& o = Z.z[j];
           const Real s = o.s(x);
-          if (s < Real(0) && s >= -o.depth && o.in_box(x)) {
+          if (s < Real(0) && s >= -o.depth * Real(1.001) && o.in_box(x)) {
             c = o.inlet ? kBackflow : kBecomeBuffer, k = static_cast<Index>(j + 1);
             break;
           }

@@ -17,16 +17,10 @@
 #include "riada/physics/eos.hpp"
 #include "riada/physics/laminar.hpp"
 #include "riada/physics/thermo_correction.hpp"
+#include "require.hpp"
 
 namespace riada {
 
-namespace {
-
-void require(bool ok, const std::string& what) {
-  if (!ok) throw std::invalid_argument(what);
-}
-
-}  // namespace
 
 template <int Dim, class Kernel, backend::Backend B>
 Solver<Dim, Kernel, B>::Solver(const SolverParams& p, std::vector<Real> fluid_pos, std::vector<Real> fluid_vel,

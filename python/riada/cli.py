@@ -185,6 +185,10 @@ def check(case: Annotated[Path, typer.Argument(help="case file (TOML)")], set_: 
     for i, w in enumerate(c.walls):
         t.add_row(f"walls[{i}] {w.kind}", built(lambda q: q.wall_counts[i]), f"{est.walls[i]:.0f}",
                   escape(p.wall_notes[i]) if p is not None else "")
+    for k, ob in enumerate(c.open_boundaries):  # buffers: counted in the fluid total
+        t.add_row(f"open_boundaries[{k}] {ob.kind}",
+                  built(lambda q: int((q.zone == k + 1).sum()) if q.zone is not None else 0), "-",
+                  f"buffer particles, {escape(ob.name or ob.kind + str(k))}")
     t.add_row("[bold]fluid total", built(lambda q: len(q.fluid_pos)), f"{sum(est.fluid):.0f}", "")
     t.add_row("[bold]walls total", built(lambda q: len(q.wall_pos)), f"{sum(est.walls):.0f}", "")
     if c.physics.uses_dummies and (p is None or p.dummy_pos is not None):

@@ -39,6 +39,15 @@ def signed_distance(b, x: np.ndarray) -> np.ndarray:
     return (np.asarray(x, float) - np.asarray(b.at, float)) @ _n(b)
 
 
+_TOL = 1e-6  # in units of dp: a lattice node on the buffer's far plane belongs to the buffer
+
+
+def in_buffer(case, b, x: np.ndarray) -> np.ndarray:
+    """Mask of the points in the buffer: in the box, behind the plane, within its depth."""
+    s = signed_distance(b, x)
+    return in_box(b, x) & (s < 0) & (s >= -depth(case, b) - _TOL * case.physics.dp)
+
+
 def in_box(b, x: np.ndarray, pad: float = 0.0) -> np.ndarray:
     x = np.asarray(x, float)
     return np.all((x >= np.asarray(b.lo) - pad) & (x <= np.asarray(b.hi) + pad), axis=1)
@@ -50,6 +59,8 @@ def speed_table(case, i: int) -> tuple[list[float], list[float]]:
     w = f"open_boundaries[{i}]"
     if b.kind == "outlet":
         return [0.0], [0.0]
+    if b.ramp > 0 and b.velocity_table is not None:
+        raise CaseError(f"{w}.ramp goes with velocity or discharge; a velocity_table ramps itself")
     if b.velocity_table is not None:
         path = Path(case._base_dir) / b.velocity_table
         try:
@@ -67,9 +78,9 @@ def speed_table(case, i: int) -> tuple[list[float], list[float]]:
                             f"(t = {t[bad[0]]:g} then {t[bad[0] + 1]:g})")
         if t[-1] < case.run.t_end:
             raise CaseError(f"{w}.velocity_table ends at t = {t[-1]:g} s, before run.t_end = {case.run.t_end:g} s")
-        if np.any(u <= 0):
-            raise CaseError(f"{w}.velocity_table: an inlet's speed into the domain must stay positive "
-                            f"(u = {u[np.argmax(u <= 0)]:g} at t = {t[np.argmax(u <= 0)]:g} s)")
+        if np.any(u < 0):  # 0 is a closed inlet (a ramp may start there); backwards is an outlet's business
+            raise CaseError(f"{w}.velocity_table: an inlet's speed into the domain must not be negative "
+                            f"(u = {u[np.argmax(u < 0)]:g} at t = {t[np.argmax(u < 0)]:g} s)")
         return t.tolist(), u.tolist()
     if b.discharge is not None:
         n = _n(b)
@@ -79,8 +90,10 @@ def speed_table(case, i: int) -> tuple[list[float], list[float]]:
         if case.dim == 3:
             across = [d for d in range(2) if d != axis][0]
             width = b.hi[across] - b.lo[across]
-        return [0.0], [b.discharge / (width * height)]
-    return [0.0], [float(b.velocity)]
+        U = b.discharge / (width * height)
+    else:
+        U = float(b.velocity)
+    return ([0.0, b.ramp], [0.0, U]) if b.ramp > 0 else ([0.0], [U])
 
 
 def buffers(case, fluid_pos, fluid_vel, fluid_rho, lattice, clear, hydrostatic):
@@ -96,15 +109,14 @@ def buffers(case, fluid_pos, fluid_vel, fluid_rho, lattice, clear, hydrostatic):
         D = depth(case, b)
         s = signed_distance(b, fluid_pos)
         box = in_box(b, fluid_pos)
-        zone[box & (s < 0) & (s >= -D)] = k + 1
-        keep &= ~(box & (s < -D))  # behind the buffer: outside the domain
+        zone[in_buffer(case, b, fluid_pos)] = k + 1
+        keep &= ~(box & (s < -D - _TOL * dp))  # behind the buffer: outside the domain
         U = speed_table(case, k)[1][0]
         n = _n(b)
         if b.level is not None:  # the lattice nodes of the buffer below the level, not already fluid
             pts = lattice(np.asarray(b.lo, float) - 0.5 * dp, np.asarray(b.hi, float) + 0.5 * dp)
             if len(pts):
-                sp = signed_distance(b, pts)
-                pts = pts[in_box(b, pts) & (sp < 0) & (sp >= -D) & (pts[:, -1] < b.level)]
+                pts = pts[in_buffer(case, b, pts) & (pts[:, -1] < b.level)]
                 pts = pts[clear(pts)] if len(pts) else pts
             if len(pts) and len(fluid_pos):
                 from scipy.spatial import cKDTree

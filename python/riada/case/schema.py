@@ -160,6 +160,8 @@ class OpenBoundary(_Strict):
                                        "time (linear between rows), relative to the case file")
     discharge: float | None = Field(None, gt=0, description="inlet: the discharge (m^3/s; 2D: m^2/s per metre of "
                                     "width), from which the speed follows over the section below `level`")
+    ramp: float = Field(0.0, ge=0, description="inlet: seconds over which velocity or discharge rises linearly "
+                        "from 0 (a soft start: no surge from fluid at rest); 0: at once")
     density: Literal["hydrostatic", "extrapolated"] | None = Field(
         None, description="'hydrostatic' below `level`, or 'extrapolated' from the fluid; default hydrostatic at an "
         "inlet, extrapolated at an outlet")
