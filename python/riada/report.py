@@ -146,6 +146,25 @@ def write_report(run_dirs: list[str | Path], out: str | Path, times: list[float]
         ax[0].legend(fontsize=7)
         save(fig, "vorticity.png", "Vorticity of the fluid particles (alpha_vor runs), and the same times dp.")
 
+    # open boundaries: the discharge through each, and the fluid's mass in the domain
+    opened = [r for r in every if _has_rows(r) and ts_has(r, "m_fluid")]
+    if opened:
+        fig, ax = plt.subplots(2, 1, figsize=(10, 5.5), sharex=True)
+        for r in opened:
+            ts = r.timeseries
+            rho0 = float(r.case.get("physics", {}).get("rho0", 1000.0))
+            for c in [c for c in ts.columns if c.startswith("Q_")]:
+                # 1 s running mean: a column of buffer particles crosses at once, so the raw rows are spiky
+                step = float(np.median(np.diff(ts["t"]))) if len(ts) > 1 else 1.0
+                win = max(1, int(round(1.0 / step))) if step > 0 else 1
+                ax[0].plot(ts["t"], ts[c].rolling(win, min_periods=1).mean(), lw=1, label=f"{_label(r)}: {c[2:]}")
+            ax[1].plot(ts["t"], ts["m_fluid"] / rho0, lw=1, label=_label(r))
+        ax[0].set(ylabel="discharge (m^3/s; 2D m^2/s)", title="discharge through each open boundary (1 s mean)")
+        ax[1].set(xlabel="t (s)", ylabel="fluid volume in the domain (m^3)")
+        ax[0].legend(fontsize=7)
+        save(fig, "discharge.png", "Discharge through each open boundary (into the domain at an inlet, out at an "
+             "outlet; 1 s running mean), and the fluid in the domain (m_fluid / rho0).")
+
     # end-wall loads and impacts
     loads = [(r, w["_impacts"]) for r, w in zip(every, rows) if _has_rows(r) and ts_has(r, "F_xhi")]
     if loads:
