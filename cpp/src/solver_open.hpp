@@ -56,6 +56,7 @@ interactions::OpenZones<Dim> Solver<Dim, Kernel, B>::zones_at(double t) const {
       o.at[d] = Real(s.at[d]), o.n[d] = Real(s.normal[d]), o.lo[d] = Real(s.lo[d]), o.hi[d] = Real(s.hi[d]);
     }
     o.depth = Real(s.depth);
+    o.back = Real(0.5 * p_.dp);
     o.inlet = s.inlet ? 1 : 0;
     o.imposed_velocity = s.imposed_velocity ? 1 : 0;
     o.imposed_density = s.imposed_density ? 1 : 0;
@@ -117,7 +118,9 @@ void Solver<Dim, Kernel, B>::open_transfer() {
         for (int j = 0; j < Z.count; ++j) {
           const interactions::OpenZone<Dim>& o = Z.z[j];
           const Real s = o.s(x);
-          if (s < Real(0) && s >= -o.depth * Real(1.001) && o.in_box(x)) {
+          // fluid on a lattice node of an inlet's plane must not be taken for backflow when
+          // it sags by a hair: it flows back once dp/2 behind the plane
+          if (s < (o.inlet ? -o.back : Real(0)) && s >= -o.depth * Real(1.001) && o.in_box(x)) {
             c = o.inlet ? kBackflow : kBecomeBuffer, k = static_cast<Index>(j + 1);
             break;
           }

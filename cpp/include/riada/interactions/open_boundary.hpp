@@ -35,6 +35,7 @@ struct OpenZone {
   Vec<Dim> at, n;  // a point of the plane; the unit normal into the domain
   Vec<Dim> lo, hi;  // the box the boundary's buffer lies in
   Real depth;       // buffer depth behind the plane (m)
+  Real back;        // inlet: how far behind the plane fluid may drift before it counts as flowing back (dp/2)
   int inlet;        // 1: inlet (buffer particles cross into the fluid), 0: outlet
   int imposed_velocity;  // 1: v = U n; 0: extrapolated
   int imposed_density;   // 1: hydrostatic below `level`; 0: extrapolated
