@@ -341,6 +341,13 @@ class Runner:
                 d = sim.diagnostics
                 if self._due(out.timeseries_interval) or sim.time >= self.t_end * (1 - _EPS):
                     self._write_row(wall())
+                n_all = sim.n_fluid + d.n_boundary + sim.n_dummy
+                if n_all > case.run.max_particles:  # inlets add particles; before this state is saved
+                    raise SimulationError(
+                        f"the run holds {sim.n_fluid} fluid + {d.n_boundary + sim.n_dummy} wall particles at t = "
+                        f"{sim.time:.4f} s, more than run.max_particles = {case.run.max_particles:.6g} (its inlets "
+                        "made more than its outlets took): the last checkpoint is kept; raise run.max_particles, "
+                        "or check that the outlets let the water out")
                 # after the row (it shows the gain), before a snapshot or checkpoint of a state that may be bad
                 warning = self.watch.check(d)
                 if warning:

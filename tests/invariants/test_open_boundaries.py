@@ -132,3 +132,26 @@ def test_a_speed_table_drives_the_inlet(tmp_path):
         z = np.asarray(sim._solver.zone())
         v = np.asarray(sim.fields["velocity"])[: len(z)]
         assert np.allclose(v[z == 1], [u, 0.0], atol=1e-6)  # the inlet's buffer moves at U(t) n
+
+
+def test_a_run_whose_inlet_outgrows_max_particles_stops_keeping_its_checkpoint(tmp_path):
+    """No outlet and a wall downstream: the inlet fills the channel, and the run stops as
+    failed once the count passes run.max_particles, its last checkpoint the state before."""
+    text = CHANNEL.replace('open = ["x-", "x+"]', 'open = ["x-"]')
+    text = text[: text.index("[[open_boundaries]]\nkind = \"outlet\"")] + text[text.index("[run]"):]
+    from riada.case.estimate import estimate
+
+    case = riada.load_case(_case(tmp_path, text))
+    sim = Simulation.from_case(case)
+    n0 = sim.n_fluid + sim.diagnostics.n_boundary + sim.n_dummy
+    # the build's estimate (an upper bound) must pass; the inlet (0.3 m/s over 10 rows at
+    # dp 0.02) then adds about 150 particles a second
+    limit = max(int(estimate(case).particles) + 1, n0) + 40
+    t_past = (limit - n0) / 150.0
+    case = riada.load_case(_case(tmp_path, text), [f"run.t_end={t_past + 2.0}", f"run.max_particles={limit}",
+                                                    "output.checkpoint_interval=0.1"])
+    info = Simulation.from_case(case).run(tmp_path / "out")
+    assert info["status"] == "failed" and "run.max_particles" in info["message"], info
+    assert 0.5 * t_past < info["t"] < t_past + 1.0, (info["t"], t_past)
+    state, _ = read_checkpoint(tmp_path / "out" / "checkpoint.h5")
+    assert state["t"] < info["t"] and len(state["id"]) <= limit - (n0 - sim.n_fluid)

@@ -180,7 +180,8 @@ class Run(_Strict):
         "$RIADA_BACKEND. Not part of the run's fingerprint: a checkpoint resumes on either")
     max_particles: float = Field(
         5e7, gt=0, description="refuse a case whose particle estimate (fluid + walls, from the geometry and dp, "
-        "before anything is built) exceeds this; a case that needs more memory than is available is refused too")
+        "before anything is built) exceeds this, and stop a run whose inlets take it past this (as failed, keeping "
+        "its last checkpoint); a case that needs more memory than is available is refused too")
     max_out_fraction: float = Field(
         0.01, ge=0, le=1, description="stop the run when more than this fraction of the fluid has left the domain")
     perturb_velocity: float = Field(

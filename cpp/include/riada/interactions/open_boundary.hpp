@@ -8,8 +8,11 @@
 //   extrapolated from the fluid around the buffer particle's mirror image across the plane,
 //                the ghost node x_g = x - 2 ((x - at) . n) n, by the first-order corrected
 //                interpolation of mDBC (interactions/corrected_fit.hpp), continued to x:
-//                f(x) = f_g + grad f_g . (x - x_g); the Shepard value f_g where the fit is
-//                singular; left as it was where the ghost has no fluid around it.
+//                f(x) = f_g + grad f_g . (x - x_g), held within the range of the fluid
+//                values the fit used (a limiter: continued over up to 2 depth, a noisy
+//                gradient would otherwise overshoot, and the buffer's overshoot feeds the
+//                fluid's next fit); the Shepard value f_g where the fit is singular; left
+//                as it was where the ghost has no fluid around it.
 // They move with that velocity (no forces). At the end of each step (Solver::open_transfer)
 // an inlet buffer particle that has crossed the plane becomes fluid and a new one is made
 // `depth` behind it; fluid that crosses an outlet's plane becomes that outlet's buffer; a
@@ -82,6 +85,8 @@ struct OpenBoundaryState {
     if (!Z.imposed_velocity || !Z.imposed_density) {
       const Vec<Dim> xg = x - Z.n * (Real(2) * Z.s(x));
       CorrectedFit<Dim, Dim + 1> fit;  // rho, then the velocity components
+      Real lo[Dim + 1], hi[Dim + 1];      // the range of the values fitted: the limiter's bounds
+      for (int q = 0; q <= Dim; ++q) lo[q] = Real(1e30), hi[q] = Real(-1e30);
       int c[Dim] = {};
       if (grid.coords(xg, c)) {
         const particles::BoundaryView<Dim> near{fluid.pos, nullptr, fluid.n};
@@ -95,6 +100,11 @@ struct OpenBoundaryState {
           const Vec<Dim> vf = fluid.v(f);
           for (int d = 0; d < Dim; ++d) Vf[1 + d] = V * vf[d];
           fit.add(V, kernel.w(rr), kernel.f(rr), rgf, Vf);
+          for (int q = 0; q <= Dim; ++q) {
+            const Real fq = q == 0 ? fluid.rho[f] : vf[q - 1];
+            lo[q] = fq < lo[q] ? fq : lo[q];
+            hi[q] = fq > hi[q] ? fq : hi[q];
+          }
         });
       }
       if (!fit.dry()) {
@@ -103,7 +113,7 @@ struct OpenBoundaryState {
           if (!(abs_of(fit.solve(q, y)) >= det_min)) return fit.shepard(q);
           Real out = y[0];
           for (int d = 0; d < Dim; ++d) out += (x[d] - xg[d]) * y[1 + d];
-          return out;
+          return out < lo[q] ? lo[q] : (out > hi[q] ? hi[q] : out);
         };
         if (!Z.imposed_density) r = value(0);
         if (!Z.imposed_velocity)
