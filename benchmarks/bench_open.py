@@ -37,17 +37,17 @@ def main() -> None:
     on_rates, off_rates = [], []
     for r in range(a.rounds):
         for on in (True, False):
-            zone = np.array(s.zone())
-            if not on:
-                s.set_open_boundaries([], np.zeros_like(zone))
+            if not on:  # off: every particle plain fluid; each one's zone kept by its id
+                zone_of = dict(zip(np.array(s.id()).tolist(), np.array(s.zone()).tolist()))
+                s.set_open_boundaries([], np.zeros(sim.n_fluid, np.uint8))
             n = sim.n_fluid
             t0 = time.perf_counter()
             sim.step(a.steps)
             rate = a.steps * n / (time.perf_counter() - t0)
             (on_rates if on else off_rates).append(rate)
-            if not on:  # back on, the buffers as they were (their particles moved as fluid meanwhile)
-                s.set_open_boundaries(specs, np.ascontiguousarray(zone[: sim.n_fluid], dtype=np.uint8)
-                                      if len(zone) >= sim.n_fluid else np.pad(zone, (0, sim.n_fluid - len(zone))))
+            if not on:  # back on, each particle in the zone it had (the particles were sorted meanwhile)
+                zone = np.array([zone_of.get(i, 0) for i in np.array(s.id()).tolist()], np.uint8)
+                s.set_open_boundaries(specs, zone)
         print(f"round {r + 1}: on {on_rates[-1]:.3e}, off {off_rates[-1]:.3e} particle-steps/s, "
               f"ratio {on_rates[-1] / off_rates[-1]:.3f}")
     ratio = np.median(np.array(on_rates) / np.array(off_rates))
