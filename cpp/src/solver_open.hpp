@@ -197,9 +197,12 @@ void Solver<Dim, Kernel, B>::open_transfer() {
     fl_.n = n0 + made;
     fl_.next_id += made;
   }
-  // 4. the leaving particles go: a truncation behind the sort's leaving bin
-  fl_.wrap(grid_);
+  // 4. the leaving particles go: a truncation behind the sort's leaving bin. The store is
+  //    then sorted as the next step's first sort would sort it (a stable re-sort of sorted
+  //    data changes nothing): that sort is skipped unless the state is touched before it
+  wrap_fluid();
   fl_.sort(grid_, true);
+  presorted_ = version_;
 }
 
 }  // namespace riada

@@ -150,9 +150,10 @@ double Solver<Dim, Kernel, B>::stable_dt(double dt_cap) {
 
 template <int Dim, class Kernel, backend::Backend B>
 Status Solver<Dim, Kernel, B>::step_once(double dt_cap) {
+  const bool presorted = presorted_ == version_;  // open_transfer sorted it and nothing touched it since
   ++version_;
   // u^n, sorted; cs from u^n (scan_state at the end of the previous step)
-  sort_fluid();
+  if (!presorted) sort_fluid();
   if (probes_.due(clk_.t)) probes_.record(clk_.t, probes_.values(context()));  // just sorted
   if (physics::whole_flow(p_.correction_kind) && p_.correction_bounded && std::isnan(clk_.e_bound)) {
     const solver::Sums e = mechanical_energy();  // E0: the first corrected step's start

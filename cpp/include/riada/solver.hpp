@@ -165,14 +165,17 @@ class Solver {
   using Ctx = solver::Context<Dim, Kernel, typename B::Walk>;
   Ctx context() { return Ctx::make(p_, grid_, fl_, bd_, clk_.cs, clk_.mass); }
   bool dummy_walls() const { return p_.boundary != Boundary::lennard_jones; }  // a model with dummies
-  void sort_fluid() {
-    const std::array<std::int64_t, 3> net = fl_.wrap(grid_);  // periodic axes: back into the box first
+  void wrap_fluid() {  // periodic axes: back into the box, the potential energy across the seam booked
+    const std::array<std::int64_t, 3> net = fl_.wrap(grid_);
     for (int d = 0; d < Dim; ++d)
       if (net[d] != 0) {
         double gp = 0.0;
         for (int e = 0; e < Dim; ++e) gp += p_.gravity[e] * double(grid_.period[d][e]);
         clk_.e_periodic += clk_.mass * double(net[d]) * gp;
       }
+  }
+  void sort_fluid() {
+    wrap_fluid();
     fl_.sort(grid_);
   }
   void compute_stage_fields();  // p/rho^2, dummy p_w and, with alpha_vor, alpha from the lagged vorticity
@@ -212,6 +215,7 @@ class Solver {
   std::vector<OpenBoundarySpec> ob_;
   OpenBooks books_;
   std::uint64_t version_ = 1, diag_version_ = 0;  // the state's version, and that of diag_
+  std::uint64_t presorted_ = 0;  // the version open_transfer left sorted (the next step need not sort it again)
 };
 
 }  // namespace riada
