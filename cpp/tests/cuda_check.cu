@@ -26,6 +26,8 @@
 #include <tuple>
 #include <vector>
 
+#include "../src/solver_open.hpp"
+#include "../src/solver_particles.hpp"
 #include "../src/solver_queries.hpp"
 #include "../src/solver_sequence.hpp"
 #include "../src/solver_stage.hpp"
